@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+#include "fix_damping_local.h"
+
+#include <cstdlib>
+#include <cmath>
+
+#include "atom.h"
+#include "error.h"
+#include "force.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixDampingLocal::FixDampingLocal(LAMMPS *lmp, int narg, char **arg)
+  : Fix(lmp, narg, arg), dampingCoefficient(0.0), dampRotation(false)
+{
+  if (narg != 4)
+    error->all(FLERR, "Illegal fix damping/local command: expected "
+                      "'fix ID group-ID damping/local alpha' with 0 <= alpha < 1");
+  char *end = NULL;
+  dampingCoefficient = strtod(arg[3], &end);
+  if (end == arg[3] || *end != '\0')
+    error->all(FLERR, "Illegal fix damping/local command: alpha must be a number in [0, 1)");
+  if (!(dampingCoefficient >= 0.0 && dampingCoefficient < 1.0))
+    error->all(FLERR, "Illegal fix damping/local command: alpha must be in [0, 1)");
+}
+
+int FixDampingLocal::setmask()
+{
+  // PRE_FINAL_INTEGRATE runs after every post_force fix (gravity, walls, ...),
+  // so the damping sees the fully summed unbalanced force.
+  return PRE_FINAL_INTEGRATE;
+}
+
+void FixDampingLocal::init()
+{
+  dampRotation = atom->omega_flag && atom->torque_flag;
+}
+
+void FixDampingLocal::setup(int)
+{
+  dampUnbalancedLoads();
+}
+
+void FixDampingLocal::pre_final_integrate()
+{
+  dampUnbalancedLoads();
+}
+
+namespace {
+// F_d = -alpha |F| sign(v): opposes motion, never reverses the force.
+inline double localDamping(double alpha, double load, double rate)
+{
+  if (rate > 0.0) return -alpha * std::fabs(load);
+  if (rate < 0.0) return alpha * std::fabs(load);
+  return 0.0;
+}
+}
+
+void FixDampingLocal::dampUnbalancedLoads()
+{
+  double **f = atom->f;
+  double **v = atom->v;
+  double **torque = atom->torque;
+  double **omega = atom->omega;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double alpha = dampingCoefficient;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    for (int d = 0; d < 3; d++) f[i][d] += localDamping(alpha, f[i][d], v[i][d]);
+    if (dampRotation)
+      for (int d = 0; d < 3; d++) torque[i][d] += localDamping(alpha, torque[i][d], omega[i][d]);
+  }
+}

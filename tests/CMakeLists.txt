@@ -1,0 +1,51 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+find_package(GTest REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# --- unit tests of the plain-C++ physics (no LIGGGHTS) ----------------------
+function(soil_unit_test name)
+  add_executable(${name} unit/${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_features(${name} PRIVATE cxx_std_17)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
+endfunction()
+include(GoogleTest)
+
+foreach(unit IN ITEMS parallel_bond_kernel)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/unit/test_${unit}.cpp")
+    soil_unit_test(test_${unit})
+    target_include_directories(test_${unit} PRIVATE "${SOIL_EXTENSION_DIR}")
+  endif()
+endforeach()
+if(TARGET soil_uee)
+  soil_unit_test(test_uee soil_uee)
+endif()
+if(TARGET soil_blade_geometry)
+  soil_unit_test(test_blade_geometry soil_blade_geometry)
+endif()
+
+# --- deck tests: real LIGGGHTS runs through the entry points ----------------
+set(SOIL_DECK_ENVIRONMENT
+  "SOIL_LAUNCHER=$<TARGET_FILE:liggghts-soil>"
+  "SOIL_PRELOAD_LIBRARY=$<TARGET_FILE:liggghts_soil_preload>"
+  "SOIL_STOCK_LIGGGHTS=/usr/bin/liggghts"
+  "PYTHONDONTWRITEBYTECODE=1")
+if(TARGET liggghts-soil-overlay)
+  list(APPEND SOIL_DECK_ENVIRONMENT "SOIL_OVERLAY=$<TARGET_FILE:liggghts-soil-overlay>")
+endif()
+
+# soil_deck_test(<name> <script> [args...])
+function(soil_deck_test name script)
+  add_test(NAME ${name}
+           COMMAND ${Python3_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/${script}" ${ARGN})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${SOIL_DECK_ENVIRONMENT}" TIMEOUT 600
+                       LABELS deck)
+endfunction()
+
+soil_deck_test(damping_local.falling_sphere_alpha_0.3 check_falling_sphere.py 0.3)
+soil_deck_test(damping_local.falling_sphere_alpha_0.7 check_falling_sphere.py 0.7)
+soil_deck_test(damping_local.clear_and_bad_input check_damping_input.py)
+
+add_test(NAME abi_guard.rejects_mismatched_flags
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_abi_guard.sh" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(abi_guard.rejects_mismatched_flags PROPERTIES TIMEOUT 300)
