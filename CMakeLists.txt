@@ -64,8 +64,9 @@ file(GLOB SOIL_STYLE_SOURCES CONFIGURE_DEPENDS "${SOIL_EXTENSION_DIR}/*.cpp")
 add_library(liggghts_soil SHARED ${SOIL_STYLE_SOURCES}
             "${SOIL_EXTENSION_DIR}/plugin/soil_style_registry.cpp")
 target_include_directories(liggghts_soil PUBLIC
-  "${SOIL_EXTENSION_DIR}" "${SOIL_EXTENSION_DIR}/plugin" "${SOIL_GENERATED_DIR}"
-  "${LIGGGHTS_INCLUDE_DIR}")
+  "${SOIL_EXTENSION_DIR}" "${SOIL_EXTENSION_DIR}/plugin" "${SOIL_GENERATED_DIR}")
+# SYSTEM: the installed headers' own warnings are not ours to fix.
+target_include_directories(liggghts_soil SYSTEM PUBLIC "${LIGGGHTS_INCLUDE_DIR}")
 target_compile_definitions(liggghts_soil PUBLIC ${SOIL_LIGGGHTS_DEFINITIONS})
 target_link_libraries(liggghts_soil PUBLIC "${LIGGGHTS_LIBRARY}" MPI::MPI_CXX ${CMAKE_DL_LIBS})
 # The library exports ~15k symbols, template instances among them; ours must

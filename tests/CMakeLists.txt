@@ -49,3 +49,6 @@ soil_deck_test(damping_local.clear_and_bad_input check_damping_input.py)
 add_test(NAME abi_guard.rejects_mismatched_flags
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_abi_guard.sh" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(abi_guard.rejects_mismatched_flags PROPERTIES TIMEOUT 300)
+
+include(parallel_bond_tests.cmake)
+soil_deck_test(parallel_bond.bonded_block_mpi_and_restart check_bonded_block.py)

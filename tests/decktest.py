@@ -43,10 +43,13 @@ def command(entry, ranks):
     return mpi + exe, env
 
 
-def run(deck, variables=None, entry="launcher", ranks=1, timeout=600, expect_error=None):
-    """Runs tests/decks/<deck> in a fresh directory; returns that directory.
+def run(deck, variables=None, entry="launcher", ranks=1, timeout=600, expect_error=None,
+        workdir_from=None):
+    """Runs tests/decks/<deck> in a fresh directory (or in workdir_from, to
+    continue from the files an earlier run left); returns that directory.
     With expect_error, the run must fail with that text on screen."""
-    workdir = tempfile.mkdtemp(prefix="soil-%s-%s-np%d-" % (deck.split(".")[0], entry, ranks))
+    workdir = workdir_from or tempfile.mkdtemp(
+        prefix="soil-%s-%s-np%d-" % (deck.split(".")[0], entry, ranks))
     exe, env = command(entry, ranks)
     args = exe + ["-in", os.path.join(DECK_DIR, deck), "-log", "log.liggghts",
                   "-var", "deckdir", DECK_DIR]

@@ -87,7 +87,6 @@ void registerContactModelsOnce()
 
   using namespace LIGGGHTS::ContactModels;
   LIGGGHTS::ContactModels::Factory &models = LIGGGHTS::ContactModels::Factory::instance();
-  (void)models;  // unused when no cohesion model is listed
 #define COHESION_MODEL(identifier, name, id) models.addCohesionModel(#name, id);
 #include "soil_style_cohesion_model.h"
 #undef COHESION_MODEL

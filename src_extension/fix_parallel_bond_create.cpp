@@ -1,0 +1,260 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+#include "fix_parallel_bond_create.h"
+
+#include <mpi.h>
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "pair_gran.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+const int kBrokenBondFields = 10;  // doubles per broken-bond record
+
+double parseNumber(Error *error, const char *keyword, const char *text)
+{
+  char *end = NULL;
+  const double value = strtod(text, &end);
+  if (end == text || *end != '\0') {
+    char message[256];
+    snprintf(message, sizeof(message),
+             "Illegal fix parallel_bond/create command: '%s' needs a number, got '%s'", keyword,
+             text);
+    error->all(FLERR, message);
+  }
+  return value;
+}
+}  // namespace
+
+FixParallelBondCreate::FixParallelBondCreate(LAMMPS *lmp, int narg, char **arg)
+  : Fix(lmp, narg, arg), gapFraction(0.0), creationDone(false), creationPass(false),
+    restartTimeOffset(0.0), restartTime(-1.0), intactBondCount(NULL), brokenBondLog(NULL)
+{
+  const char *logPath = NULL;
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "Illegal fix parallel_bond/create command: keyword without value "
+                        "(usage: fix ID group-ID parallel_bond/create [gap G] [log FILE])");
+    if (strcmp(arg[iarg], "gap") == 0) {
+      gapFraction = parseNumber(error, "gap", arg[iarg + 1]);
+      if (!(gapFraction >= 0.0 && gapFraction < 1.0))
+        error->all(FLERR, "Illegal fix parallel_bond/create command: gap must be in [0, 1) "
+                          "(fraction of r_i + r_j)");
+    } else if (strcmp(arg[iarg], "log") == 0) {
+      logPath = arg[iarg + 1];
+    } else {
+      char message[256];
+      snprintf(message, sizeof(message),
+               "Illegal fix parallel_bond/create command: unknown keyword '%s' (valid: gap, log)",
+               arg[iarg]);
+      error->all(FLERR, message);
+    }
+  }
+
+  std::fill(localCounts, localCounts + COUNT_SIZE, 0.0);
+  std::fill(restartedCounts, restartedCounts + COUNT_SIZE, 0.0);
+
+  vector_flag = 1;
+  size_vector = COUNT_SIZE;
+  global_freq = 1;
+  extvector = 0;
+  peratom_flag = 1;
+  size_peratom_cols = 0;
+  peratom_freq = 1;
+  restart_global = 1;
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(0);
+  resetIntactBondCounts();
+
+  if (logPath && comm->me == 0) {
+    brokenBondLog = fopen(logPath, "w");
+    if (!brokenBondLog) {
+      char message[512];
+      snprintf(message, sizeof(message), "fix parallel_bond/create: cannot open log file %s",
+               logPath);
+      error->one(FLERR, message);
+    }
+    fprintf(brokenBondLog, "step,time_s,atomA,atomB,x_m,y_m,z_m,mode,sigma_max_Pa,tau_max_Pa\n");
+  }
+}
+
+FixParallelBondCreate::~FixParallelBondCreate()
+{
+  atom->delete_callback(id, 0);
+  memory->destroy(intactBondCount);
+  if (brokenBondLog) fclose(brokenBondLog);
+}
+
+int FixParallelBondCreate::setmask()
+{
+  return PRE_FORCE | END_OF_STEP;
+}
+
+void FixParallelBondCreate::init()
+{
+  PairGran *pair = static_cast<PairGran *>(force->pair_match("gran", 0));
+  if (!pair || !(pair->contact_match("cohesion", "parallel_bond") ||
+                 pair->contact_match("cohesion", "parallel_bond/soil")))
+    error->all(FLERR, "fix parallel_bond/create needs pair_style gran with "
+                      "'cohesion parallel_bond' or 'cohesion parallel_bond/soil'");
+  if (modify->n_fixes_style("parallel_bond/create") > 1)
+    error->all(FLERR, "Only one fix parallel_bond/create may be defined");
+}
+
+void FixParallelBondCreate::setup_pre_force(int)
+{
+  creationPass = !creationDone;
+  // Only now do step and time step have their values for the run.
+  if (restartTime >= 0.0) {
+    restartTimeOffset = restartTime - update->get_cur_time();
+    restartTime = -1.0;
+  }
+}
+
+void FixParallelBondCreate::setup(int)
+{
+  if (creationPass) creationDone = true;
+  creationPass = false;
+  writeBrokenBondLog();
+}
+
+void FixParallelBondCreate::end_of_step()
+{
+  writeBrokenBondLog();
+}
+
+void FixParallelBondCreate::post_run()
+{
+  writeBrokenBondLog();
+}
+
+bool FixParallelBondCreate::bondable(int i, int j) const
+{
+  const int *mask = atom->mask;
+  return (mask[i] & groupbit) && (mask[j] & groupbit);
+}
+
+void FixParallelBondCreate::resetIntactBondCounts()
+{
+  std::fill(intactBondCount, intactBondCount + atom->nmax, 0.0);
+}
+
+void FixParallelBondCreate::countIntactBond(int i, int j)
+{
+  const int nlocal = atom->nlocal;
+  if (i < nlocal) intactBondCount[i] += 1.0;
+  if (j < nlocal) intactBondCount[j] += 1.0;
+}
+
+void FixParallelBondCreate::recordBrokenBond(soilbond::BreakMode mode, int tagA, int tagB,
+                                             const double *centre, double maxNormalStress,
+                                             double maxShearStress)
+{
+  localCounts[BROKEN] += 1.0;
+  localCounts[BROKEN_TENSION + static_cast<int>(mode) - static_cast<int>(soilbond::BreakMode::Tension)] += 1.0;
+  BrokenBond record = {static_cast<double>(update->ntimestep), update->get_cur_time() + restartTimeOffset,
+                       static_cast<double>(tagA), static_cast<double>(tagB),
+                       {centre[0], centre[1], centre[2]}, static_cast<double>(mode),
+                       maxNormalStress, maxShearStress};
+  brokenBonds.push_back(record);
+}
+
+double FixParallelBondCreate::compute_vector(int n)
+{
+  double totals[COUNT_SIZE];
+  MPI_Allreduce(localCounts, totals, COUNT_SIZE, MPI_DOUBLE, MPI_SUM, world);
+  for (int k = 0; k < COUNT_SIZE; k++) totals[k] += restartedCounts[k];
+  totals[INTACT] = totals[CREATED] - totals[BROKEN];
+  return totals[n];
+}
+
+// Gathers every rank's breaks on rank 0 and writes them sorted by (step, atomA,
+// atomB), so the log is the same whatever the number of ranks.
+void FixParallelBondCreate::writeBrokenBondLog()
+{
+  int localCount = static_cast<int>(brokenBonds.size());
+  int anyBroken = 0;
+  MPI_Allreduce(&localCount, &anyBroken, 1, MPI_INT, MPI_MAX, world);
+  if (!anyBroken) return;
+
+  const int nprocs = comm->nprocs;
+  std::vector<int> counts(nprocs), displacements(nprocs);
+  const int localDoubles = localCount * kBrokenBondFields;
+  MPI_Gather(&localDoubles, 1, MPI_INT, &counts[0], 1, MPI_INT, 0, world);
+  int total = 0;
+  for (int p = 0; p < nprocs; p++) {
+    displacements[p] = total;
+    total += counts[p];
+  }
+  std::vector<BrokenBond> all(comm->me == 0 ? total / kBrokenBondFields : 0);
+  // A BrokenBond is kBrokenBondFields plain doubles.
+  MPI_Gatherv(localCount ? reinterpret_cast<double *>(&brokenBonds[0]) : NULL, localDoubles,
+              MPI_DOUBLE, all.empty() ? NULL : reinterpret_cast<double *>(&all[0]), &counts[0],
+              &displacements[0], MPI_DOUBLE, 0, world);
+  brokenBonds.clear();
+  if (comm->me != 0 || !brokenBondLog) return;
+
+  std::sort(all.begin(), all.end(), [](const BrokenBond &a, const BrokenBond &b) {
+    if (a.step != b.step) return a.step < b.step;
+    if (a.tagA != b.tagA) return a.tagA < b.tagA;
+    return a.tagB < b.tagB;
+  });
+  for (size_t k = 0; k < all.size(); k++) {
+    const BrokenBond &r = all[k];
+    fprintf(brokenBondLog, "%.0f,%.10g,%.0f,%.0f,%.10g,%.10g,%.10g,%s,%.10g,%.10g\n", r.step,
+            r.time, r.tagA, r.tagB, r.centre[0], r.centre[1], r.centre[2],
+            soilbond::breakModeName(static_cast<soilbond::BreakMode>(static_cast<int>(r.mode))),
+            r.maxNormalStress, r.maxShearStress);
+  }
+  fflush(brokenBondLog);
+}
+
+void FixParallelBondCreate::write_restart(FILE *fp)
+{
+  double totals[COUNT_SIZE];
+  MPI_Allreduce(localCounts, totals, COUNT_SIZE, MPI_DOUBLE, MPI_SUM, world);
+  if (comm->me != 0) return;
+  double state[COUNT_SIZE + 2];
+  for (int k = 0; k < COUNT_SIZE; k++) state[k] = totals[k] + restartedCounts[k];
+  state[COUNT_SIZE] = creationDone ? 1.0 : 0.0;
+  // The file's step is update->ntimestep again when it is read back.
+  state[COUNT_SIZE + 1] = update->get_cur_time() + restartTimeOffset;
+  const int size = static_cast<int>(sizeof(state));
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(state, sizeof(state), 1, fp);
+}
+
+void FixParallelBondCreate::restart(char *buffer)
+{
+  const double *state = reinterpret_cast<const double *>(buffer);
+  // Totals live on rank 0 only, so that the sum over ranks counts them once.
+  for (int k = 0; k < COUNT_SIZE; k++) restartedCounts[k] = comm->me == 0 ? state[k] : 0.0;
+  creationDone = state[COUNT_SIZE] != 0.0;
+  restartTime = state[COUNT_SIZE + 1];
+}
+
+void FixParallelBondCreate::grow_arrays(int nmax)
+{
+  memory->grow(intactBondCount, nmax, "parallel_bond/create:intactBondCount");
+  vector_atom = intactBondCount;
+}
+
+void FixParallelBondCreate::copy_arrays(int i, int j, int)
+{
+  intactBondCount[j] = intactBondCount[i];
+}
+
+double FixParallelBondCreate::memory_usage()
+{
+  return atom->nmax * sizeof(double);
+}

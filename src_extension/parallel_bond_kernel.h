@@ -1,0 +1,469 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+//
+// Physics kernel of the Potyondy–Cundall (2004) parallel bond between two spherical soil particles,
+// in plain C++11 with no LIGGGHTS dependency, so that the LIGGGHTS cohesion model, the unit tests and
+// any other host share one implementation.
+//
+// Conventions (SI units throughout):
+// - A bonded pair is always passed in a fixed order: A = lower atom tag, B = higher. Every stored and
+//   returned vector is expressed in that order, so two MPI ranks that hold the same pair compute the
+//   same bits whichever particle each of them calls "i". A host that flips history vectors when its
+//   own pair order changes must NOT do so for this state.
+// - The bond normal n is the unit vector from A's centre to B's centre.
+// - Stored forces and moments are those the bond exerts ON B; A receives their negatives.
+// - The normal force F̄_n is COMPRESSION POSITIVE (as in Potyondy & Cundall): the force on B is
+//   F̄_n·n + F̄_s, so a stretched bond has F̄_n < 0 and pulls B towards A.
+// - Peak rim stresses: σ_max = −F̄_n/Ā + |M̄_s|·R̄/Ī (tension positive), τ_max = |F̄_s|/Ā + |M̄_n|·R̄/J̄.
+#ifndef SOILBOND_PARALLEL_BOND_KERNEL_H
+#define SOILBOND_PARALLEL_BOND_KERNEL_H
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+
+namespace soilbond {
+
+const double kPi = 3.14159265358979323846;
+
+struct Vec3 {
+  double x, y, z;
+};
+
+inline Vec3 operator+(const Vec3& a, const Vec3& b) {
+  Vec3 r = {a.x + b.x, a.y + b.y, a.z + b.z};
+  return r;
+}
+inline Vec3 operator-(const Vec3& a, const Vec3& b) {
+  Vec3 r = {a.x - b.x, a.y - b.y, a.z - b.z};
+  return r;
+}
+inline Vec3 operator-(const Vec3& a) {
+  Vec3 r = {-a.x, -a.y, -a.z};
+  return r;
+}
+inline Vec3 operator*(const Vec3& a, double s) {
+  Vec3 r = {a.x * s, a.y * s, a.z * s};
+  return r;
+}
+inline double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  Vec3 r = {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+  return r;
+}
+inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+inline Vec3 loadVec3(const double* p) {
+  Vec3 r = {p[0], p[1], p[2]};
+  return r;
+}
+inline void storeVec3(const Vec3& v, double* p) {
+  p[0] = v.x;
+  p[1] = v.y;
+  p[2] = v.z;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Geometry, parameters, state
+
+// Cross-section of the cement disc between the two balls.
+struct BondGeometry {
+  double bondRadius;          // R̄ = R̄_m·min(r_A, r_B) (m)
+  double bondArea;            // Ā = πR̄² (m²)
+  double bondMomentOfInertia; // Ī = πR̄⁴/4, about a diameter, for bending (m⁴)
+  double bondPolarMoment;     // J̄ = πR̄⁴/2, about the bond axis, for twist (m⁴)
+};
+
+inline BondGeometry makeBondGeometry(double bondRadiusMultiplier, double radiusA, double radiusB) {
+  const double radius = bondRadiusMultiplier * std::min(radiusA, radiusB);
+  const double area = kPi * radius * radius;
+  BondGeometry g = {radius, area, 0.25 * area * radius * radius, 0.5 * area * radius * radius};
+  return g;
+}
+
+struct BondStrengths {
+  double bondNormalStrength; // σ̄_c, tensile strength of the rim (Pa)
+  double bondShearStrength;  // c̄, shear strength at zero normal stress (Pa)
+  double bondShearFriction;  // tan φ̄ (–): τ̄_c = c̄ + σ̄_compressive·tan φ̄; 0 for the plain bond
+};
+
+struct BondParameters {
+  double bondRadiusMultiplier; // R̄_m (–)
+  double bondNormalStiffness;  // k̄_n, normal stiffness per area (Pa/m)
+  double bondShearStiffness;   // k̄_s, shear stiffness per area (Pa/m)
+  BondStrengths strength;
+  bool bending;  // transmit bending moment (off: none is built up and it adds no stress)
+  bool twisting; // transmit twisting moment (off: likewise)
+};
+
+// Message for the first invalid parameter, or nullptr when all are valid.
+inline const char* validateBondParameters(const BondParameters& p) {
+  // Written as !(x > 0) so that NaN is rejected too.
+  if (!(p.bondRadiusMultiplier > 0.0)) return "bondRadiusMultiplier must be > 0";
+  if (!(p.bondNormalStiffness > 0.0)) return "bondNormalStiffness must be > 0 (Pa/m)";
+  if (!(p.bondShearStiffness > 0.0)) return "bondShearStiffness must be > 0 (Pa/m)";
+  if (!(p.strength.bondNormalStrength > 0.0)) return "bondNormalStrength must be > 0 (Pa)";
+  if (!(p.strength.bondShearStrength > 0.0)) return "bondShearStrength must be > 0 (Pa)";
+  if (!(p.strength.bondShearFriction >= 0.0)) return "bond shear friction coefficient must be >= 0";
+  return nullptr;
+}
+
+// Largest increase of centre distance an intact bond can have (m): beyond it pure tension alone
+// breaks the bond, and bending or compression-free shear only lower it. A host sizes the neighbour
+// reach of bonded pairs with it.
+inline double maxIntactStretch(const BondParameters& p) {
+  return p.strength.bondNormalStrength / p.bondNormalStiffness;
+}
+
+enum class BondStatus { NoBond = 0, Intact = 1, Broken = 2 };
+
+enum class BreakMode { None = 0, Tension, Shear, Bending, Twist };
+
+inline const char* breakModeName(BreakMode mode) {
+  switch (mode) {
+    case BreakMode::Tension: return "tension";
+    case BreakMode::Shear: return "shear";
+    case BreakMode::Bending: return "bending";
+    case BreakMode::Twist: return "twist";
+    case BreakMode::None: break;
+  }
+  return "none";
+}
+
+// Position of each field in the host's per-pair history (an array of doubles). A host that
+// zero-initialises its history gets status 0 = NoBond.
+enum BondHistoryIndex {
+  kHistoryStatus = 0,            // BondStatus as a double: 0 no bond, 1 intact, 2 broken
+  kHistoryReferenceDistance = 1, // d0, centre distance at creation (m)
+  kHistoryNormal = 2,            // 2..4: n at the last update (–), carries the stored vectors along
+  kHistoryNormalForce = 5,       // F̄_n (N), compression positive
+  kHistoryShearForce = 6,        // 6..8: F̄_s on B (N), global frame, ⟂ n
+  kHistoryTwistMoment = 9,       // M̄_n (N·m): twisting moment on B is M̄_n·n
+  kHistoryBendingMoment = 10,    // 10..12: M̄_s on B (N·m), global frame, ⟂ n
+  kHistoryEnd = 13
+};
+
+struct BondState {
+  static constexpr int kHistorySize = kHistoryEnd;
+
+  BondStatus status;
+  double referenceDistance;
+  Vec3 normal;
+  double normalForce;
+  Vec3 shearForce;
+  double twistMoment;
+  Vec3 bendingMoment;
+
+  static BondState fromHistory(const double* h) {
+    BondState s;
+    s.status = static_cast<BondStatus>(static_cast<int>(h[kHistoryStatus]));
+    s.referenceDistance = h[kHistoryReferenceDistance];
+    s.normal = loadVec3(h + kHistoryNormal);
+    s.normalForce = h[kHistoryNormalForce];
+    s.shearForce = loadVec3(h + kHistoryShearForce);
+    s.twistMoment = h[kHistoryTwistMoment];
+    s.bendingMoment = loadVec3(h + kHistoryBendingMoment);
+    return s;
+  }
+
+  void toHistory(double* h) const {
+    h[kHistoryStatus] = static_cast<double>(static_cast<int>(status));
+    h[kHistoryReferenceDistance] = referenceDistance;
+    storeVec3(normal, h + kHistoryNormal);
+    h[kHistoryNormalForce] = normalForce;
+    storeVec3(shearForce, h + kHistoryShearForce);
+    h[kHistoryTwistMoment] = twistMoment;
+    storeVec3(bendingMoment, h + kHistoryBendingMoment);
+  }
+};
+
+// One particle's kinematics, pointing at the host's arrays (no copy). With velocity Verlet the
+// velocities are those of the half step that moved the positions, so velocity·dt is the motion.
+struct ParticleKinematics {
+  const double* position;        // centre (m)
+  const double* velocity;        // (m/s)
+  const double* angularVelocity; // (rad/s)
+  double radius;                 // (m)
+};
+
+// A new intact bond with zero force and moment, at the current centre distance. Apply only to a
+// pair whose status is NoBond: a broken bond never re-forms.
+inline BondState createBond(const ParticleKinematics& a, const ParticleKinematics& b) {
+  const Vec3 centreLine = loadVec3(b.position) - loadVec3(a.position);
+  const double distance = norm(centreLine);
+  BondState s = BondState();
+  s.status = BondStatus::Intact;
+  s.referenceDistance = distance;
+  s.normal = centreLine * (1.0 / distance);
+  return s;
+}
+
+// Marks the bond broken and clears its loads (also for a host that must break a bond whose partner
+// leaves its neighbour reach).
+inline void breakBond(BondState& s) {
+  s = BondState();
+  s.status = BondStatus::Broken;
+}
+
+// ---------------------------------------------------------------------------------------------
+// One time step
+
+struct BondLoads {
+  Vec3 forceOnA;         // (N); the force on B is −forceOnA
+  Vec3 torqueOnA;        // about A's centre (N·m)
+  Vec3 torqueOnB;        // about B's centre (N·m)
+  double maxNormalStress; // σ_max (Pa), tension positive
+  double maxShearStress;  // τ_max (Pa)
+  BreakMode breakMode;    // None unless the bond broke in this step (then all loads are zero)
+};
+
+namespace detail {
+
+// Rotation that carries a vector lying in the old bond plane into the new one: the smallest rotation
+// turning the old normal into the new (two reflections, exact, no square root), then a spin about the
+// new normal by the particles' mean spin. The spin uses tan(angle/2) ≈ angle/2, which keeps the
+// rotation exactly orthogonal (error of the angle O(angle³)).
+struct BondPlaneTransport {
+  Vec3 swingAxis;    // n_old + n
+  double swingScale; // 1 / (1 + n_old·n); the normal turns far less than 90° in a step
+  Vec3 normal;
+  double cosSpin, sinSpin;
+
+  BondPlaneTransport(const Vec3& oldNormal, const Vec3& newNormal, double spinAngle)
+      : swingAxis(oldNormal + newNormal), swingScale(1.0 / (1.0 + dot(oldNormal, newNormal))),
+        normal(newNormal) {
+    const double t = 0.5 * spinAngle;
+    const double den = 1.0 / (1.0 + t * t);
+    cosSpin = (1.0 - t * t) * den;
+    sinSpin = 2.0 * t * den;
+  }
+
+  Vec3 apply(const Vec3& v) const {
+    const Vec3 swung = v - swingAxis * (dot(v, normal) * swingScale);
+    return swung * cosSpin + cross(normal, swung) * sinSpin;
+  }
+};
+
+inline BreakMode classifyBreak(double axialStress, double bendingStress, double shearStress,
+                               double twistStress, double normalStrength, double shearStrength) {
+  const double normalStress = axialStress + bendingStress;
+  const double tangentialStress = shearStress + twistStress;
+  const bool normalFails = normalStress >= normalStrength;
+  const bool shearFails = tangentialStress >= shearStrength;
+  if (!normalFails && !shearFails) return BreakMode::None;
+  // Both failed: the larger stress/strength ratio governs (compared without dividing).
+  const bool normalGoverns =
+      normalFails && (!shearFails || normalStress * shearStrength >= tangentialStress * normalStrength);
+  if (normalGoverns) return axialStress >= bendingStress ? BreakMode::Tension : BreakMode::Bending;
+  return shearStress >= twistStress ? BreakMode::Shear : BreakMode::Twist;
+}
+
+} // namespace detail
+
+// Advances an intact bond by one time step dt (s) and returns its loads; a bond that is not intact
+// is left alone and gives zero loads. kBending/kTwisting fix at compile time whether moments of
+// that kind are transmitted, so "off" costs nothing.
+//
+// Normal force from the change of centre distance (exact, no drift): F̄_n = −k̄_n·Ā·(d − d0).
+// Shear force and moments are incremental, after carrying the stored vectors into the new plane:
+//   ΔF̄_s = −k̄_s·Ā·ΔU_s,  ΔM̄_n = −k̄_s·J̄·Δθ_n,  ΔM̄_s = −k̄_n·Ī·Δθ_s,
+// with ΔU the relative velocity of the contact point (B's material point minus A's) times dt and
+// Δθ = (ω_B − ω_A)·dt, split into the n and shear-plane parts. The contact point lies on the centre
+// line at the middle of the overlap (or gap): at distance (d + r_A − r_B)/2 from A's centre.
+template <bool kBending, bool kTwisting>
+inline BondLoads advanceBond(BondState& state, const BondParameters& params, const BondGeometry& geometry,
+                             double dt, const ParticleKinematics& a, const ParticleKinematics& b) {
+  BondLoads loads = BondLoads();
+  if (state.status != BondStatus::Intact) return loads;
+
+  const Vec3 centreLine = loadVec3(b.position) - loadVec3(a.position);
+  const double distance = norm(centreLine);
+  const Vec3 normal = centreLine * (1.0 / distance);
+  // Lever arms of the contact point: armA = (d + r_A − r_B)/2 from A, armB = d − armA from B.
+  const double halfRadiusDifference = 0.5 * (a.radius - b.radius);
+  const double halfDistance = 0.5 * distance;
+  const double armA = halfDistance + halfRadiusDifference;
+  const double armB = halfDistance - halfRadiusDifference;
+
+  // The velocities belong to the middle of the step, so the spin terms use the mid-step normal:
+  // then a rigidly moving pair has no contact-point motion to second order.
+  const Vec3 midNormal = (state.normal + normal) * 0.5;
+  const Vec3 omegaA = loadVec3(a.angularVelocity);
+  const Vec3 omegaB = loadVec3(b.angularVelocity);
+  const Vec3 spinSum = omegaA + omegaB;
+  const detail::BondPlaneTransport transport(state.normal, normal, 0.5 * dt * dot(spinSum, midNormal));
+
+  // Spin part of the contact-point motion, ω_B×(−armB·n) − ω_A×(armA·n), written in sums and
+  // differences of the two balls so that swapping A and B negates it bit for bit, even where the
+  // compiler fuses multiply-adds.
+  const Vec3 spinVelocity = cross(spinSum, midNormal) * halfDistance +
+                            cross(omegaA - omegaB, midNormal) * halfRadiusDifference;
+  const Vec3 contactVelocity = (loadVec3(b.velocity) - loadVec3(a.velocity)) - spinVelocity;
+  const Vec3 shearVelocity = contactVelocity - normal * dot(contactVelocity, normal);
+  const double shearSpring = params.bondShearStiffness * geometry.bondArea;
+  state.shearForce = transport.apply(state.shearForce) - shearVelocity * (shearSpring * dt);
+
+  const Vec3 relativeRotation = (omegaB - omegaA) * dt;
+  const double twistAngle = dot(relativeRotation, normal);
+  if (kTwisting) state.twistMoment -= params.bondShearStiffness * geometry.bondPolarMoment * twistAngle;
+  if (kBending) {
+    const Vec3 bendingAngle = relativeRotation - normal * twistAngle;
+    state.bendingMoment = transport.apply(state.bendingMoment) -
+                          bendingAngle * (params.bondNormalStiffness * geometry.bondMomentOfInertia);
+  }
+
+  state.normal = normal;
+  state.normalForce = -params.bondNormalStiffness * geometry.bondArea * (distance - state.referenceDistance);
+
+  const double axialStress = -state.normalForce / geometry.bondArea;
+  const double bendingStress =
+      kBending ? norm(state.bendingMoment) * geometry.bondRadius / geometry.bondMomentOfInertia : 0.0;
+  const double shearStress = norm(state.shearForce) / geometry.bondArea;
+  const double twistStress =
+      kTwisting ? std::fabs(state.twistMoment) * geometry.bondRadius / geometry.bondPolarMoment : 0.0;
+  const BondStrengths& strength = params.strength;
+  const double shearStrength =
+      strength.bondShearStrength + std::max(0.0, -axialStress) * strength.bondShearFriction;
+
+  loads.maxNormalStress = axialStress + bendingStress;
+  loads.maxShearStress = shearStress + twistStress;
+  loads.breakMode = detail::classifyBreak(axialStress, bendingStress, shearStress, twistStress,
+                                          strength.bondNormalStrength, shearStrength);
+  if (loads.breakMode != BreakMode::None) {
+    breakBond(state);
+    return loads;
+  }
+
+  loads.forceOnA = -(normal * state.normalForce + state.shearForce);
+  // The shear force acts at the contact point; its lever arms are armA·n and −armB·n.
+  const Vec3 shearLever = cross(normal, state.shearForce);
+  const Vec3 moment = normal * state.twistMoment + state.bendingMoment;
+  loads.torqueOnA = -(shearLever * armA) - moment;
+  loads.torqueOnB = moment - shearLever * armB;
+  return loads;
+}
+
+// Same, with bending and twisting taken from params at run time (hoist this choice where it matters).
+inline BondLoads advanceBond(BondState& state, const BondParameters& params, const BondGeometry& geometry,
+                             double dt, const ParticleKinematics& a, const ParticleKinematics& b) {
+  if (params.bending)
+    return params.twisting ? advanceBond<true, true>(state, params, geometry, dt, a, b)
+                           : advanceBond<true, false>(state, params, geometry, dt, a, b);
+  return params.twisting ? advanceBond<false, true>(state, params, geometry, dt, a, b)
+                         : advanceBond<false, false>(state, params, geometry, dt, a, b);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Critical time step
+
+struct BondedPairInertia {
+  double massA, massB;                       // (kg)
+  double momentOfInertiaA, momentOfInertiaB; // (kg·m²)
+  double radiusA, radiusB;                   // (m); also the lever arms of the shear springs
+};
+
+// Each value is 1/ω (s) of one vibration mode of the isolated bonded pair, i.e. PFC's √(m/k) with
+// the pair's exact effective mass. Each mode is one spring k acting along a direction g of the
+// pair's degrees of freedom, whose only frequency is ω² = k·gᵀM⁻¹g:
+//   normal:  ω² = (k_n,contact + k̄_n·Ā)·(1/m_A + 1/m_B)          (reduced mass m_A·m_B/(m_A+m_B))
+//   shear:   ω² = (k_s,contact + k̄_s·Ā)·(1/m_A + 1/m_B + r_A²/I_A + r_B²/I_B)
+//            (the shear spring also spins both balls through its lever arm r)
+//   bending: ω² = k̄_n·Ī·(1/I_A + 1/I_B)
+//   twist:   ω² = k̄_s·J̄·(1/I_A + 1/I_B)
+// Shear and bending move the same degrees of freedom (translation in, rotation about, one tangent
+// axis), so their joint frequency is bounded by √(ω_s² + ω_b²); `critical` is the smallest of the
+// normal, twist and this joint value. The reduced mass is below the smaller mass (half of it for
+// equal balls), which accounts for a ball held by springs on two sides; the central-difference
+// limit of a mode is 2/ω, so `critical` has a further factor 2 for particles with more contacts.
+// The host still applies its safety factor (PFC: about 0.8).
+struct BondTimeSteps {
+  double normal, shear, bending, twist;
+  double critical;
+};
+
+inline BondTimeSteps bondCriticalTimeSteps(const BondedPairInertia& pair, double contactNormalStiffness,
+                                           double contactShearStiffness, const BondParameters& params) {
+  const BondGeometry g = makeBondGeometry(params.bondRadiusMultiplier, pair.radiusA, pair.radiusB);
+  const double inverseMass = 1.0 / pair.massA + 1.0 / pair.massB;
+  const double inverseInertia = 1.0 / pair.momentOfInertiaA + 1.0 / pair.momentOfInertiaB;
+  const double rollingInverseMass = pair.radiusA * pair.radiusA / pair.momentOfInertiaA +
+                                    pair.radiusB * pair.radiusB / pair.momentOfInertiaB;
+  const double normalSq = (contactNormalStiffness + params.bondNormalStiffness * g.bondArea) * inverseMass;
+  const double shearSq = (contactShearStiffness + params.bondShearStiffness * g.bondArea) *
+                         (inverseMass + rollingInverseMass);
+  const double bendingSq = params.bondNormalStiffness * g.bondMomentOfInertia * inverseInertia;
+  const double twistSq = params.bondShearStiffness * g.bondPolarMoment * inverseInertia;
+  const double fastestSq = std::max(std::max(normalSq, twistSq), shearSq + bendingSq);
+  BondTimeSteps t = {1.0 / std::sqrt(normalSq), 1.0 / std::sqrt(shearSq), 1.0 / std::sqrt(bendingSq),
+                     1.0 / std::sqrt(twistSq), 1.0 / std::sqrt(fastestSq)};
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bond strengths from soil properties (`cohesion parallel_bond/soil`)
+//
+// The Mohr–Coulomb envelope τ = c + σ·tan φ of the soil gives two intrinsic stresses: its tensile
+// apex c·cot φ and its shear strength at zero normal stress c. The rule says how they become bond
+// strengths:
+//   TensionCutoff (default): σ̄_c = c·cot φ (or soilTensileStrength), c̄ = c, tan φ̄ = 0
+//   Cohesion:                σ̄_c = c̄ = c, tan φ̄ = 0
+//   MohrCoulomb:             σ̄_c = c·cot φ (or soilTensileStrength), c̄ = c, tan φ̄ = tan φ
+
+enum class SoilStrengthRule { TensionCutoff, Cohesion, MohrCoulomb };
+
+inline const char* soilStrengthRuleName(SoilStrengthRule rule) {
+  switch (rule) {
+    case SoilStrengthRule::Cohesion: return "cohesion";
+    case SoilStrengthRule::MohrCoulomb: return "mohr_coulomb";
+    case SoilStrengthRule::TensionCutoff: break;
+  }
+  return "tension_cutoff";
+}
+
+// Reads a `strength_rule` keyword; false (rule untouched) if the name is not a rule.
+inline bool parseSoilStrengthRule(const char* name, SoilStrengthRule& rule) {
+  const SoilStrengthRule rules[] = {SoilStrengthRule::TensionCutoff, SoilStrengthRule::Cohesion,
+                                    SoilStrengthRule::MohrCoulomb};
+  for (std::size_t i = 0; i < sizeof(rules) / sizeof(rules[0]); ++i) {
+    if (std::strcmp(name, soilStrengthRuleName(rules[i])) == 0) {
+      rule = rules[i];
+      return true;
+    }
+  }
+  return false;
+}
+
+struct SoilProperties {
+  double soilCohesion;         // c (Pa), > 0
+  double soilFrictionAngle;    // φ (degrees), 0 < φ < 90
+  bool hasSoilTensileStrength; // the user gave soilTensileStrength
+  double soilTensileStrength;  // (Pa), > 0; replaces c·cot φ when given
+};
+
+// Message for the first invalid property, or nullptr when all are valid.
+inline const char* validateSoilProperties(SoilStrengthRule rule, const SoilProperties& soil) {
+  if (!(soil.soilCohesion > 0.0)) return "soilCohesion must be > 0 (Pa)";
+  if (!(soil.soilFrictionAngle > 0.0 && soil.soilFrictionAngle < 90.0))
+    return "soilFrictionAngle must be in (0, 90) degrees";
+  if (soil.hasSoilTensileStrength) {
+    if (!(soil.soilTensileStrength > 0.0)) return "soilTensileStrength must be > 0 (Pa)";
+    // One source of truth: a value the rule would silently ignore is an input error.
+    if (rule == SoilStrengthRule::Cohesion)
+      return "soilTensileStrength is not used by strength_rule cohesion (bond strengths = soilCohesion)";
+  }
+  return nullptr;
+}
+
+// Bond strengths for valid soil properties (see validateSoilProperties).
+inline BondStrengths soilBondStrengths(SoilStrengthRule rule, const SoilProperties& soil) {
+  const double c = soil.soilCohesion;
+  const double tanPhi = std::tan(soil.soilFrictionAngle * (kPi / 180.0));
+  const double tensileApex = soil.hasSoilTensileStrength ? soil.soilTensileStrength : c / tanPhi;
+  BondStrengths s = {tensileApex, c, 0.0};
+  if (rule == SoilStrengthRule::Cohesion) s.bondNormalStrength = c;
+  if (rule == SoilStrengthRule::MohrCoulomb) s.bondShearFriction = tanPhi;
+  return s;
+}
+
+} // namespace soilbond
+
+#endif // SOILBOND_PARALLEL_BOND_KERNEL_H
