@@ -208,7 +208,7 @@ class ParallelBondCohesion : public CohesionModelBase {
   void failForTypePair(const char *problem, int a, int b)
   {
     char message[512];
-    snprintf(message, sizeof(message), "cohesion %s, atom types %d-%d: %s", modelName, a, b,
+    snprintf(message, sizeof(message), "%s, atom types %d-%d: %s", modelName, a, b,
              problem);
     error->all(FLERR, message);
   }
@@ -255,7 +255,7 @@ class ParallelBondCohesion : public CohesionModelBase {
     if (neighbor->skin < neededSkin) {
       char message[512];
       snprintf(message, sizeof(message),
-               "cohesion %s: neighbor skin %g m is below the reach of the bonds, %g m "
+               "%s: neighbor skin %g m is below the reach of the bonds, %g m "
                "(bonding gap and largest intact stretch): use 'neighbor %g bin' or larger",
                modelName, neighbor->skin, neededSkin, neededSkin);
       error->all(FLERR, message);
@@ -263,7 +263,7 @@ class ParallelBondCohesion : public CohesionModelBase {
     if (update->dt > criticalStep) {
       char message[512];
       snprintf(message, sizeof(message),
-               "cohesion %s: time step %g s is above the critical time step of the bonded "
+               "%s: time step %g s is above the critical time step of the bonded "
                "particles, %g s (smallest particle, bond springs in translation and rotation)",
                modelName, update->dt, criticalStep);
       if (criticalTimeStepError)

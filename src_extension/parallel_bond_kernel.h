@@ -67,10 +67,10 @@ inline void storeVec3(const Vec3& v, double* p) {
 
 // Cross-section of the cement disc between the two balls.
 struct BondGeometry {
-  double bondRadius;          // R̄ = R̄_m·min(r_A, r_B) (m)
-  double bondArea;            // Ā = πR̄² (m²)
-  double bondMomentOfInertia; // Ī = πR̄⁴/4, about a diameter, for bending (m⁴)
-  double bondPolarMoment;     // J̄ = πR̄⁴/2, about the bond axis, for twist (m⁴)
+  double bondRadius;           // R̄ = R̄_m·min(r_A, r_B) (m)
+  double bondArea;             // Ā = πR̄² (m²)
+  double bondMomentOfInertia;  // Ī = πR̄⁴/4, about a diameter, for bending (m⁴)
+  double bondPolarMoment;      // J̄ = πR̄⁴/2, about the bond axis, for twist (m⁴)
 };
 
 inline BondGeometry makeBondGeometry(double bondRadiusMultiplier, double radiusA, double radiusB) {
@@ -81,18 +81,18 @@ inline BondGeometry makeBondGeometry(double bondRadiusMultiplier, double radiusA
 }
 
 struct BondStrengths {
-  double bondNormalStrength; // σ̄_c, tensile strength of the rim (Pa)
-  double bondShearStrength;  // c̄, shear strength at zero normal stress (Pa)
-  double bondShearFriction;  // tan φ̄ (–): τ̄_c = c̄ + σ̄_compressive·tan φ̄; 0 for the plain bond
+  double bondNormalStrength;  // σ̄_c, tensile strength of the rim (Pa)
+  double bondShearStrength;   // c̄, shear strength at zero normal stress (Pa)
+  double bondShearFriction;   // tan φ̄ (–): τ̄_c = c̄ + σ̄_compressive·tan φ̄; 0 for the plain bond
 };
 
 struct BondParameters {
-  double bondRadiusMultiplier; // R̄_m (–)
-  double bondNormalStiffness;  // k̄_n, normal stiffness per area (Pa/m)
-  double bondShearStiffness;   // k̄_s, shear stiffness per area (Pa/m)
+  double bondRadiusMultiplier;  // R̄_m (–)
+  double bondNormalStiffness;   // k̄_n, normal stiffness per area (Pa/m)
+  double bondShearStiffness;    // k̄_s, shear stiffness per area (Pa/m)
   BondStrengths strength;
-  bool bending;  // transmit bending moment (off: none is built up and it adds no stress)
-  bool twisting; // transmit twisting moment (off: likewise)
+  bool bending;   // transmit bending moment (off: none is built up and it adds no stress)
+  bool twisting;  // transmit twisting moment (off: likewise)
 };
 
 // Message for the first invalid parameter, or nullptr when all are valid.
@@ -107,9 +107,9 @@ inline const char* validateBondParameters(const BondParameters& p) {
   return nullptr;
 }
 
-// Largest increase of centre distance an intact bond can have (m): beyond it pure tension alone
-// breaks the bond, and bending or compression-free shear only lower it. A host sizes the neighbour
-// reach of bonded pairs with it.
+// Largest increase of centre distance d − d0 an intact bond can have (m): there the axial stress
+// alone reaches the normal strength, and bending only adds to it. A host sizes the neighbour reach
+// of bonded pairs with it.
 inline double maxIntactStretch(const BondParameters& p) {
   return p.strength.bondNormalStrength / p.bondNormalStiffness;
 }
@@ -132,18 +132,19 @@ inline const char* breakModeName(BreakMode mode) {
 // Position of each field in the host's per-pair history (an array of doubles). A host that
 // zero-initialises its history gets status 0 = NoBond.
 enum BondHistoryIndex {
-  kHistoryStatus = 0,            // BondStatus as a double: 0 no bond, 1 intact, 2 broken
-  kHistoryReferenceDistance = 1, // d0, centre distance at creation (m)
-  kHistoryNormal = 2,            // 2..4: n at the last update (–), carries the stored vectors along
-  kHistoryNormalForce = 5,       // F̄_n (N), compression positive
-  kHistoryShearForce = 6,        // 6..8: F̄_s on B (N), global frame, ⟂ n
-  kHistoryTwistMoment = 9,       // M̄_n (N·m): twisting moment on B is M̄_n·n
-  kHistoryBendingMoment = 10,    // 10..12: M̄_s on B (N·m), global frame, ⟂ n
+  kHistoryStatus = 0,             // BondStatus as a double: 0 no bond, 1 intact, 2 broken
+  kHistoryReferenceDistance = 1,  // d0, centre distance at creation (m)
+  kHistoryNormal = 2,             // 2..4: n at the last update (–), carries the stored vectors along
+  kHistoryNormalForce = 5,        // F̄_n (N), compression positive
+  kHistoryShearForce = 6,         // 6..8: F̄_s on B (N), global frame, ⟂ n
+  kHistoryTwistMoment = 9,        // M̄_n (N·m): twisting moment on B is M̄_n·n
+  kHistoryBendingMoment = 10,     // 10..12: M̄_s on B (N·m), global frame, ⟂ n
   kHistoryEnd = 13
 };
 
 struct BondState {
-  static constexpr int kHistorySize = kHistoryEnd;
+  // An enumerator, not a static data member, so that even C++11 code may bind it to a reference.
+  enum : int { kHistorySize = kHistoryEnd };
 
   BondStatus status;
   double referenceDistance;
@@ -179,10 +180,10 @@ struct BondState {
 // One particle's kinematics, pointing at the host's arrays (no copy). With velocity Verlet the
 // velocities are those of the half step that moved the positions, so velocity·dt is the motion.
 struct ParticleKinematics {
-  const double* position;        // centre (m)
-  const double* velocity;        // (m/s)
-  const double* angularVelocity; // (rad/s)
-  double radius;                 // (m)
+  const double* position;         // centre (m)
+  const double* velocity;         // (m/s)
+  const double* angularVelocity;  // (rad/s)
+  double radius;                  // (m)
 };
 
 // A new intact bond with zero force and moment, at the current centre distance. Apply only to a
@@ -208,12 +209,12 @@ inline void breakBond(BondState& s) {
 // One time step
 
 struct BondLoads {
-  Vec3 forceOnA;         // (N); the force on B is −forceOnA
-  Vec3 torqueOnA;        // about A's centre (N·m)
-  Vec3 torqueOnB;        // about B's centre (N·m)
-  double maxNormalStress; // σ_max (Pa), tension positive
-  double maxShearStress;  // τ_max (Pa)
-  BreakMode breakMode;    // None unless the bond broke in this step (then all loads are zero)
+  Vec3 forceOnA;           // (N); the force on B is −forceOnA
+  Vec3 torqueOnA;          // about A's centre (N·m)
+  Vec3 torqueOnB;          // about B's centre (N·m)
+  double maxNormalStress;  // σ_max (Pa), tension positive
+  double maxShearStress;   // τ_max (Pa)
+  BreakMode breakMode;     // None unless the bond broke in this step (then all loads are zero)
 };
 
 namespace detail {
@@ -223,14 +224,13 @@ namespace detail {
 // new normal by the particles' mean spin. The spin uses tan(angle/2) ≈ angle/2, which keeps the
 // rotation exactly orthogonal (error of the angle O(angle³)).
 struct BondPlaneTransport {
-  Vec3 swingAxis;    // n_old + n
-  double swingScale; // 1 / (1 + n_old·n); the normal turns far less than 90° in a step
+  Vec3 swingAxis;     // n_old + n
+  double swingScale;  // 1 / (1 + n_old·n); the normal turns far less than 90° in a step
   Vec3 normal;
   double cosSpin, sinSpin;
 
   BondPlaneTransport(const Vec3& oldNormal, const Vec3& newNormal, double spinAngle)
-      : swingAxis(oldNormal + newNormal), swingScale(1.0 / (1.0 + dot(oldNormal, newNormal))),
-        normal(newNormal) {
+      : swingAxis(oldNormal + newNormal), swingScale(1.0 / (1.0 + dot(oldNormal, newNormal))), normal(newNormal) {
     const double t = 0.5 * spinAngle;
     const double den = 1.0 / (1.0 + t * t);
     cosSpin = (1.0 - t * t) * den;
@@ -243,8 +243,8 @@ struct BondPlaneTransport {
   }
 };
 
-inline BreakMode classifyBreak(double axialStress, double bendingStress, double shearStress,
-                               double twistStress, double normalStrength, double shearStrength) {
+inline BreakMode classifyBreak(double axialStress, double bendingStress, double shearStress, double twistStress,
+                               double normalStrength, double shearStrength) {
   const double normalStress = axialStress + bendingStress;
   const double tangentialStress = shearStress + twistStress;
   const bool normalFails = normalStress >= normalStrength;
@@ -257,7 +257,7 @@ inline BreakMode classifyBreak(double axialStress, double bendingStress, double 
   return shearStress >= twistStress ? BreakMode::Shear : BreakMode::Twist;
 }
 
-} // namespace detail
+}  // namespace detail
 
 // Advances an intact bond by one time step dt (s) and returns its loads; a bond that is not intact
 // is left alone and gives zero loads. kBending/kTwisting fix at compile time whether moments of
@@ -270,8 +270,8 @@ inline BreakMode classifyBreak(double axialStress, double bendingStress, double 
 // Δθ = (ω_B − ω_A)·dt, split into the n and shear-plane parts. The contact point lies on the centre
 // line at the middle of the overlap (or gap): at distance (d + r_A − r_B)/2 from A's centre.
 template <bool kBending, bool kTwisting>
-inline BondLoads advanceBond(BondState& state, const BondParameters& params, const BondGeometry& geometry,
-                             double dt, const ParticleKinematics& a, const ParticleKinematics& b) {
+inline BondLoads advanceBond(BondState& state, const BondParameters& params, const BondGeometry& geometry, double dt,
+                             const ParticleKinematics& a, const ParticleKinematics& b) {
   BondLoads loads = BondLoads();
   if (state.status != BondStatus::Intact) return loads;
 
@@ -292,11 +292,11 @@ inline BondLoads advanceBond(BondState& state, const BondParameters& params, con
   const Vec3 spinSum = omegaA + omegaB;
   const detail::BondPlaneTransport transport(state.normal, normal, 0.5 * dt * dot(spinSum, midNormal));
 
-  // Spin part of the contact-point motion, ω_B×(−armB·n) − ω_A×(armA·n), written in sums and
-  // differences of the two balls so that swapping A and B negates it bit for bit, even where the
-  // compiler fuses multiply-adds.
-  const Vec3 spinVelocity = cross(spinSum, midNormal) * halfDistance +
-                            cross(omegaA - omegaB, midNormal) * halfRadiusDifference;
+  // Spin part of the contact-point velocity of B relative to A is −(armA·ω_A + armB·ω_B)×n; it is
+  // written in sums and differences of the two balls so that swapping A and B negates it bit for
+  // bit, even where the compiler fuses multiply-adds.
+  const Vec3 spinVelocity =
+      cross(spinSum, midNormal) * halfDistance + cross(omegaA - omegaB, midNormal) * halfRadiusDifference;
   const Vec3 contactVelocity = (loadVec3(b.velocity) - loadVec3(a.velocity)) - spinVelocity;
   const Vec3 shearVelocity = contactVelocity - normal * dot(contactVelocity, normal);
   const double shearSpring = params.bondShearStiffness * geometry.bondArea;
@@ -321,8 +321,7 @@ inline BondLoads advanceBond(BondState& state, const BondParameters& params, con
   const double twistStress =
       kTwisting ? std::fabs(state.twistMoment) * geometry.bondRadius / geometry.bondPolarMoment : 0.0;
   const BondStrengths& strength = params.strength;
-  const double shearStrength =
-      strength.bondShearStrength + std::max(0.0, -axialStress) * strength.bondShearFriction;
+  const double shearStrength = strength.bondShearStrength + std::max(0.0, -axialStress) * strength.bondShearFriction;
 
   loads.maxNormalStress = axialStress + bendingStress;
   loads.maxShearStress = shearStress + twistStress;
@@ -343,8 +342,8 @@ inline BondLoads advanceBond(BondState& state, const BondParameters& params, con
 }
 
 // Same, with bending and twisting taken from params at run time (hoist this choice where it matters).
-inline BondLoads advanceBond(BondState& state, const BondParameters& params, const BondGeometry& geometry,
-                             double dt, const ParticleKinematics& a, const ParticleKinematics& b) {
+inline BondLoads advanceBond(BondState& state, const BondParameters& params, const BondGeometry& geometry, double dt,
+                             const ParticleKinematics& a, const ParticleKinematics& b) {
   if (params.bending)
     return params.twisting ? advanceBond<true, true>(state, params, geometry, dt, a, b)
                            : advanceBond<true, false>(state, params, geometry, dt, a, b);
@@ -356,9 +355,9 @@ inline BondLoads advanceBond(BondState& state, const BondParameters& params, con
 // Critical time step
 
 struct BondedPairInertia {
-  double massA, massB;                       // (kg)
-  double momentOfInertiaA, momentOfInertiaB; // (kg·m²)
-  double radiusA, radiusB;                   // (m); also the lever arms of the shear springs
+  double massA, massB;                        // (kg)
+  double momentOfInertiaA, momentOfInertiaB;  // (kg·m²)
+  double radiusA, radiusB;                    // (m); also the lever arms of the shear springs
 };
 
 // Each value is 1/ω (s) of one vibration mode of the isolated bonded pair, i.e. PFC's √(m/k) with
@@ -372,9 +371,9 @@ struct BondedPairInertia {
 // Shear and bending move the same degrees of freedom (translation in, rotation about, one tangent
 // axis), so their joint frequency is bounded by √(ω_s² + ω_b²); `critical` is the smallest of the
 // normal, twist and this joint value. The reduced mass is below the smaller mass (half of it for
-// equal balls), which accounts for a ball held by springs on two sides; the central-difference
-// limit of a mode is 2/ω, so `critical` has a further factor 2 for particles with more contacts.
-// The host still applies its safety factor (PFC: about 0.8).
+// equal balls: as if the ball were held by such springs on two sides). Central differences are
+// stable up to 2/ω for one mode, so `critical` keeps a factor 2 of margin for balls with more
+// bonds and contacts; the host still applies its own safety factor (PFC: about 0.8).
 struct BondTimeSteps {
   double normal, shear, bending, twist;
   double critical;
@@ -385,11 +384,11 @@ inline BondTimeSteps bondCriticalTimeSteps(const BondedPairInertia& pair, double
   const BondGeometry g = makeBondGeometry(params.bondRadiusMultiplier, pair.radiusA, pair.radiusB);
   const double inverseMass = 1.0 / pair.massA + 1.0 / pair.massB;
   const double inverseInertia = 1.0 / pair.momentOfInertiaA + 1.0 / pair.momentOfInertiaB;
-  const double rollingInverseMass = pair.radiusA * pair.radiusA / pair.momentOfInertiaA +
-                                    pair.radiusB * pair.radiusB / pair.momentOfInertiaB;
+  const double rollingInverseMass =
+      pair.radiusA * pair.radiusA / pair.momentOfInertiaA + pair.radiusB * pair.radiusB / pair.momentOfInertiaB;
   const double normalSq = (contactNormalStiffness + params.bondNormalStiffness * g.bondArea) * inverseMass;
-  const double shearSq = (contactShearStiffness + params.bondShearStiffness * g.bondArea) *
-                         (inverseMass + rollingInverseMass);
+  const double shearSq =
+      (contactShearStiffness + params.bondShearStiffness * g.bondArea) * (inverseMass + rollingInverseMass);
   const double bendingSq = params.bondNormalStiffness * g.bondMomentOfInertia * inverseInertia;
   const double twistSq = params.bondShearStiffness * g.bondPolarMoment * inverseInertia;
   const double fastestSq = std::max(std::max(normalSq, twistSq), shearSq + bendingSq);
@@ -433,10 +432,10 @@ inline bool parseSoilStrengthRule(const char* name, SoilStrengthRule& rule) {
 }
 
 struct SoilProperties {
-  double soilCohesion;         // c (Pa), > 0
-  double soilFrictionAngle;    // φ (degrees), 0 < φ < 90
-  bool hasSoilTensileStrength; // the user gave soilTensileStrength
-  double soilTensileStrength;  // (Pa), > 0; replaces c·cot φ when given
+  double soilCohesion;          // c (Pa), > 0
+  double soilFrictionAngle;     // φ (degrees), 0 < φ < 90
+  bool hasSoilTensileStrength;  // the user gave soilTensileStrength
+  double soilTensileStrength;   // (Pa), > 0; replaces c·cot φ when given
 };
 
 // Message for the first invalid property, or nullptr when all are valid.
@@ -464,6 +463,6 @@ inline BondStrengths soilBondStrengths(SoilStrengthRule rule, const SoilProperti
   return s;
 }
 
-} // namespace soilbond
+}  // namespace soilbond
 
-#endif // SOILBOND_PARALLEL_BOND_KERNEL_H
+#endif  // SOILBOND_PARALLEL_BOND_KERNEL_H

@@ -52,3 +52,6 @@ set_tests_properties(abi_guard.rejects_mismatched_flags PROPERTIES TIMEOUT 300)
 
 include(parallel_bond_tests.cmake)
 soil_deck_test(parallel_bond.bonded_block_mpi_and_restart check_bonded_block.py)
+include(tillage_tests.cmake)
+include(soil_strength_tests.cmake)
+soil_deck_test(parallel_bond.bad_input check_bond_input.py)

@@ -28,13 +28,13 @@ using soilbond::SoilStrengthRule;
 using soilbond::Vec3;
 
 // Coarse soil of the reproduction (c = 2 kPa, φ = 35°), paper-group bond stiffness, 5 mm balls.
-constexpr double kSoilCohesion = 2.0e3;      // Pa
-constexpr double kSoilFrictionAngle = 35.0;  // degrees
+constexpr double kSoilCohesion = 2.0e3;         // Pa
+constexpr double kSoilFrictionAngle = 35.0;     // degrees
 constexpr double kBondNormalStiffness = 1.0e7;  // Pa/m
 constexpr double kBondShearStiffness = 4.0e6;   // Pa/m; unlike the normal one, so that a mix-up shows
-constexpr double kBallRadius = 5.0e-3;       // m
-constexpr double kTimeStep = 1.0e-5;         // s
-constexpr int kStepsToBreak = 20000;         // quasi-static: the load grows by 1/20000 of the strength a step
+constexpr double kBallRadius = 5.0e-3;          // m
+constexpr double kTimeStep = 1.0e-5;            // s
+constexpr int kStepsToBreak = 20000;            // quasi-static: the load grows by 1/20000 of the strength a step
 constexpr double kClosedFormTolerance = 1e-3;
 
 double tanDeg(double degrees) { return std::tan(degrees * kPi / 180.0); }
@@ -50,20 +50,15 @@ Vec3 rotate(const Vec3& v, const Vec3& axis, double angle) {
 
 double relativeDifference(const Vec3& a, const Vec3& b) { return soilbond::norm(a - b) / soilbond::norm(b); }
 
-BondParameters plainBond(double normalStrength, double shearStrength) {
+// Bond of the coarse soil with strengths from the given rule, both moments on.
+BondParameters soilBond(SoilStrengthRule rule) {
   BondParameters p;
   p.bondRadiusMultiplier = 1.0;
   p.bondNormalStiffness = kBondNormalStiffness;
   p.bondShearStiffness = kBondShearStiffness;
-  p.strength = soilbond::BondStrengths{normalStrength, shearStrength, 0.0};
+  p.strength = soilbond::soilBondStrengths(rule, SoilProperties{kSoilCohesion, kSoilFrictionAngle, false, 0.0});
   p.bending = true;
   p.twisting = true;
-  return p;
-}
-
-BondParameters soilBond(SoilStrengthRule rule) {
-  BondParameters p = plainBond(0.0, 0.0);
-  p.strength = soilbond::soilBondStrengths(rule, SoilProperties{kSoilCohesion, kSoilFrictionAngle, false, 0.0});
   return p;
 }
 
@@ -158,9 +153,6 @@ void expectBreakAt(const BreakRecord& record, double closedFormLoad, double last
   EXPECT_NEAR(breakStress / strength, 1.0, kClosedFormTolerance);
 }
 
-// ------------------------------------------------------------------------------------------------
-// Closed-form breaks
-
 TEST(ParallelBondGeometry, SectionOfTheSmallerBall) {
   const BondGeometry g = soilbond::makeBondGeometry(0.8, 5e-3, 4e-3);
   const double radius = 0.8 * 4e-3;
@@ -172,12 +164,16 @@ TEST(ParallelBondGeometry, SectionOfTheSmallerBall) {
   EXPECT_EQ(g.bondArea, swapped.bondArea);
 }
 
+// ------------------------------------------------------------------------------------------------
+// Closed-form breaks
+
 TEST(ParallelBondBreak, PureTensionBreaksAtStrengthTimesArea) {
   const BondParameters params = soilBond(SoilStrengthRule::TensionCutoff);
   const double strength = params.strength.bondNormalStrength;
   BondedPair pair(params, kBallRadius, kBallRadius);
   const double stretchStep = soilbond::maxIntactStretch(params) / kStepsToBreak;
-  const BreakRecord r = driveToBreak(pair, [&](int k) { return stretchPose(k * stretchStep); }, 2 * kStepsToBreak);
+  const BreakRecord r = driveToBreak(
+      pair, [&](int k) { return stretchPose(k * stretchStep); }, 2 * kStepsToBreak);
 
   // A stretched bond pulls A towards B.
   EXPECT_GT(r.lastIntact.forceOnA.x, 0.0);
@@ -194,7 +190,8 @@ TEST(ParallelBondBreak, PureShearBreaksAtStrengthTimesArea) {
   const double distance = 2.0 * kBallRadius;
   const double breakArc = strength / params.bondShearStiffness;
   const double angleStep = breakArc / distance / kStepsToBreak;
-  const BreakRecord r = driveToBreak(pair, [&](int k) { return slidePose(distance, k * angleStep); }, 2 * kStepsToBreak);
+  const BreakRecord r = driveToBreak(
+      pair, [&](int k) { return slidePose(distance, k * angleStep); }, 2 * kStepsToBreak);
 
   expectBreakAt(r, strength * pair.geometry.bondArea, soilbond::norm(r.lastIntact.forceOnA), strength,
                 r.atBreak.maxShearStress, BreakMode::Shear);
@@ -210,10 +207,11 @@ TEST(ParallelBondBreak, PureBendingBreaksAtStrengthTimesInertiaOverRadius) {
   const double strength = params.strength.bondNormalStrength;
   BondedPair pair(params, kBallRadius, kBallRadius);
   const BondGeometry& g = pair.geometry;
-  const double breakAngle = strength * g.bondMomentOfInertia / g.bondRadius /
-                            (params.bondNormalStiffness * g.bondMomentOfInertia);
+  const double breakAngle =
+      strength * g.bondMomentOfInertia / g.bondRadius / (params.bondNormalStiffness * g.bondMomentOfInertia);
   const double spin = 0.5 * breakAngle / kStepsToBreak / kTimeStep;
-  const BreakRecord r = driveToBreak(pair, [&](int) { return counterSpinPose(vec(0, 0, spin)); }, 2 * kStepsToBreak);
+  const BreakRecord r = driveToBreak(
+      pair, [&](int) { return counterSpinPose(vec(0, 0, spin)); }, 2 * kStepsToBreak);
 
   expectBreakAt(r, strength * g.bondMomentOfInertia / g.bondRadius, soilbond::norm(r.lastIntact.torqueOnB), strength,
                 r.atBreak.maxNormalStress, BreakMode::Bending);
@@ -228,9 +226,11 @@ TEST(ParallelBondBreak, PureTwistBreaksAtStrengthTimesPolarMomentOverRadius) {
   const double strength = params.strength.bondShearStrength;
   BondedPair pair(params, kBallRadius, kBallRadius);
   const BondGeometry& g = pair.geometry;
-  const double breakAngle = strength * g.bondPolarMoment / g.bondRadius / (params.bondShearStiffness * g.bondPolarMoment);
+  const double breakAngle =
+      strength * g.bondPolarMoment / g.bondRadius / (params.bondShearStiffness * g.bondPolarMoment);
   const double spin = 0.5 * breakAngle / kStepsToBreak / kTimeStep;
-  const BreakRecord r = driveToBreak(pair, [&](int) { return counterSpinPose(vec(spin, 0, 0)); }, 2 * kStepsToBreak);
+  const BreakRecord r = driveToBreak(
+      pair, [&](int) { return counterSpinPose(vec(spin, 0, 0)); }, 2 * kStepsToBreak);
 
   expectBreakAt(r, strength * g.bondPolarMoment / g.bondRadius, soilbond::norm(r.lastIntact.torqueOnB), strength,
                 r.atBreak.maxShearStress, BreakMode::Twist);
@@ -260,7 +260,9 @@ TEST(ParallelBondBreak, BrokenBondStaysBrokenAndTransmitsNothing) {
   const BondParameters params = soilBond(SoilStrengthRule::TensionCutoff);
   BondedPair pair(params, kBallRadius, kBallRadius);
   const double stretchStep = soilbond::maxIntactStretch(params) / 100;
-  ASSERT_GT(driveToBreak(pair, [&](int k) { return stretchPose(k * stretchStep); }, 200).breakStep, 0);
+  const BreakRecord r = driveToBreak(
+      pair, [&](int k) { return stretchPose(k * stretchStep); }, 200);
+  ASSERT_GT(r.breakStep, 0);
   // Back to the creation pose and beyond into compression: the bond does not re-form.
   for (int k = 200; k >= -50; --k) {
     const BondLoads loads = pair.moveTo(stretchPose(k * stretchStep));
@@ -287,7 +289,8 @@ TEST(ParallelBondSwitches, BendingOffBuildsNoBendingMoment) {
   BondedPair pair(params, kBallRadius, kBallRadius);
   // Twice the rotation that breaks a bending bond.
   const double spin = soilbond::maxIntactStretch(params) / kBallRadius / kStepsToBreak / kTimeStep;
-  const BreakRecord r = driveToBreak(pair, [&](int) { return counterSpinPose(vec(0, spin, 0)); }, 2 * kStepsToBreak);
+  const BreakRecord r = driveToBreak(
+      pair, [&](int) { return counterSpinPose(vec(0, spin, 0)); }, 2 * kStepsToBreak);
   EXPECT_EQ(-1, r.breakStep);
   EXPECT_EQ(0.0, soilbond::norm(r.lastIntact.torqueOnA));
   EXPECT_EQ(0.0, soilbond::norm(r.lastIntact.torqueOnB));
@@ -299,9 +302,10 @@ TEST(ParallelBondSwitches, TwistingOffBuildsNoTwistingMoment) {
   BondParameters params = soilBond(SoilStrengthRule::TensionCutoff);
   params.twisting = false;
   BondedPair pair(params, kBallRadius, kBallRadius);
-  const double spin = params.strength.bondShearStrength / (params.bondShearStiffness * kBallRadius) /
-                      kStepsToBreak / kTimeStep;
-  const BreakRecord r = driveToBreak(pair, [&](int) { return counterSpinPose(vec(spin, 0, 0)); }, 2 * kStepsToBreak);
+  const double spin =
+      params.strength.bondShearStrength / (params.bondShearStiffness * kBallRadius) / kStepsToBreak / kTimeStep;
+  const BreakRecord r = driveToBreak(
+      pair, [&](int) { return counterSpinPose(vec(spin, 0, 0)); }, 2 * kStepsToBreak);
   EXPECT_EQ(-1, r.breakStep);
   EXPECT_EQ(0.0, soilbond::norm(r.lastIntact.torqueOnB));
   EXPECT_EQ(0.0, r.lastIntact.maxShearStress);
@@ -367,6 +371,28 @@ TEST(ParallelBondTransport, RigidRotationBuildsNoShearAndCarriesStoredVectors) {
   EXPECT_NEAR(pair.state.normalForce, start.normalForce, 1e-9 * soilbond::norm(start.shearForce));
 }
 
+TEST(ParallelBondTransport, RollingWithoutSlipBuildsNoShear) {
+  // The smaller ball B rolls around A: its centre orbits at rate orbitRate while it spins so that its
+  // material point at the contact does not move. Only bending builds up.
+  const double radiusA = 5e-3, radiusB = 3e-3;
+  const BondParameters params = soilBond(SoilStrengthRule::TensionCutoff);
+  BondedPair pair(params, radiusA, radiusB);
+  const double distance = radiusA + radiusB;
+  const double angleStep = 1e-5;
+  const double orbitRate = angleStep / kTimeStep;
+  const Vec3 spinB = vec(0, 0, orbitRate * distance / radiusB);
+  const int steps = 2000;
+  for (int k = 1; k <= steps; ++k) {
+    Pose pose = slidePose(distance, k * angleStep);
+    pose.spinB = spinB;
+    ASSERT_EQ(BreakMode::None, pair.moveTo(pose).breakMode) << "step " << k;
+  }
+  const double slidingShear = params.bondShearStiffness * pair.geometry.bondArea * distance * steps * angleStep;
+  EXPECT_LT(soilbond::norm(pair.state.shearForce), 1e-6 * slidingShear);
+  const double bending = params.bondNormalStiffness * pair.geometry.bondMomentOfInertia * spinB.z * steps * kTimeStep;
+  EXPECT_NEAR(-pair.state.bendingMoment.z / bending, 1.0, 1e-9);
+}
+
 // ------------------------------------------------------------------------------------------------
 // Order independence (MPI: both ranks must get the same bits) and balance of the loads
 
@@ -413,8 +439,8 @@ TEST(ParallelBondOrder, LoadsConserveLinearAndAngularMomentum) {
     const BondLoads loads = pair.moveTo(wanderingPose(k));
     ASSERT_EQ(BreakMode::None, loads.breakMode) << "step " << k;
     // Total torque about the origin: x_A × F_A + x_B × (−F_A) + τ_A + τ_B = 0.
-    const Vec3 total = soilbond::cross(pair.a.centre() - pair.b.centre(), loads.forceOnA) + loads.torqueOnA +
-                       loads.torqueOnB;
+    const Vec3 total =
+        soilbond::cross(pair.a.centre() - pair.b.centre(), loads.forceOnA) + loads.torqueOnA + loads.torqueOnB;
     const double scale = soilbond::norm(loads.torqueOnA) + soilbond::norm(loads.torqueOnB);
     ASSERT_LT(soilbond::norm(total), 1e-12 * scale) << "step " << k;
   }
@@ -433,7 +459,8 @@ BreakRecord shearUnderCompression(const BondParameters& params, double compressi
   const double expectedStrength =
       params.strength.bondShearStrength + compressiveStress * params.strength.bondShearFriction;
   const double angleStep = expectedStrength / params.bondShearStiffness / distance / kStepsToBreak;
-  return driveToBreak(pair, [&](int k) { return slidePose(distance, k * angleStep); }, 2 * kStepsToBreak);
+  return driveToBreak(
+      pair, [&](int k) { return slidePose(distance, k * angleStep); }, 2 * kStepsToBreak);
 }
 
 TEST(ParallelBondMohrCoulomb, ShearStrengthGrowsWithCompression) {
@@ -463,7 +490,8 @@ TEST(ParallelBondMohrCoulomb, TensionDoesNotLowerShearStrength) {
   for (int k = 1; k <= 1000; ++k) pair.moveTo(stretchPose(stretch * k / 1000));
   const double distance = 2.0 * kBallRadius + stretch;
   const double angleStep = kSoilCohesion / params.bondShearStiffness / distance / kStepsToBreak;
-  const BreakRecord r = driveToBreak(pair, [&](int k) { return slidePose(distance, k * angleStep); }, 2 * kStepsToBreak);
+  const BreakRecord r = driveToBreak(
+      pair, [&](int k) { return slidePose(distance, k * angleStep); }, 2 * kStepsToBreak);
   EXPECT_EQ(BreakMode::Shear, r.atBreak.breakMode);
   EXPECT_NEAR(r.atBreak.maxShearStress / kSoilCohesion, 1.0, kClosedFormTolerance);
 }
@@ -488,9 +516,9 @@ TEST(ParallelBondEnergy, LoadUnloadCycleReturnsTheStoredEnergy) {
     const BondLoads loads = pair.moveTo(Pose{centreA, centreB, -spinB * sense, spinB * sense});
     ASSERT_EQ(BreakMode::None, loads.breakMode);
     // Work done by the bond on the balls over the step (trapezoid; A does not move, it turns by −turnB).
-    const double work = soilbond::dot((previous.forceOnA + loads.forceOnA) * -0.5, moveB) +
-                        soilbond::dot((previous.torqueOnB - previous.torqueOnA + loads.torqueOnB - loads.torqueOnA) * 0.5,
-                                      turnB);
+    const double work =
+        soilbond::dot((previous.forceOnA + loads.forceOnA) * -0.5, moveB) +
+        soilbond::dot((previous.torqueOnB - previous.torqueOnA + loads.torqueOnB - loads.torqueOnA) * 0.5, turnB);
     workCycle += work;
     if (k < legSteps) workOut += work;
     peakForce = std::max(peakForce, soilbond::norm(loads.forceOnA));
@@ -510,7 +538,7 @@ TEST(ParallelBondEnergy, FreePairOscillatesAtTheNormalModeFrequency) {
   const double radiusA = 5e-3, radiusB = 3e-3;
   const double massA = 4.0 / 3.0 * kPi * radiusA * radiusA * radiusA * density;
   const double massB = 4.0 / 3.0 * kPi * radiusB * radiusB * radiusB * density;
-  const BondedPairInertia inertia = {massA, massB, 0.4 * massA * radiusA * radiusA, 0.4 * massB * radiusB * radiusB,
+  const BondedPairInertia inertia = {massA,   massB,  0.4 * massA * radiusA * radiusA, 0.4 * massB * radiusB * radiusB,
                                      radiusA, radiusB};
   const double omegaInverse = soilbond::bondCriticalTimeSteps(inertia, 0.0, 0.0, params).normal;
   const double dt = omegaInverse / 100.0;
@@ -558,9 +586,8 @@ TEST(ParallelBondTimeStep, EqualBallsKnownCase) {
   const double mass = 4.0 / 3.0 * kPi * r * r * r * 2650.0;
   const double inertia = 0.4 * mass * r * r;
   const double contactNormal = 1.0e4, contactShear = 0.5e4;  // N/m
-  const soilbond::BondTimeSteps t =
-      soilbond::bondCriticalTimeSteps(BondedPairInertia{mass, mass, inertia, inertia, r, r}, contactNormal,
-                                      contactShear, params);
+  const soilbond::BondTimeSteps t = soilbond::bondCriticalTimeSteps(
+      BondedPairInertia{mass, mass, inertia, inertia, r, r}, contactNormal, contactShear, params);
 
   // Reduced mass m/2, reduced inertia I/2; for a solid sphere r²/I = 2.5/m.
   const double area = kPi * r * r;
@@ -612,8 +639,8 @@ TEST(SoilStrengthRules, ClosedForms) {
 TEST(SoilStrengthRules, NamesRoundTrip) {
   for (SoilStrengthRule rule :
        {SoilStrengthRule::TensionCutoff, SoilStrengthRule::Cohesion, SoilStrengthRule::MohrCoulomb}) {
-    SoilStrengthRule parsed = rule == SoilStrengthRule::Cohesion ? SoilStrengthRule::MohrCoulomb
-                                                                 : SoilStrengthRule::Cohesion;
+    SoilStrengthRule parsed =
+        rule == SoilStrengthRule::Cohesion ? SoilStrengthRule::MohrCoulomb : SoilStrengthRule::Cohesion;
     ASSERT_TRUE(soilbond::parseSoilStrengthRule(soilbond::soilStrengthRuleName(rule), parsed));
     EXPECT_EQ(rule, parsed);
   }
@@ -638,7 +665,8 @@ TEST(SoilStrengthRules, ValidationMessages) {
                  soilbond::validateSoilProperties(rule, SoilProperties{c, 35.0, false, 0.0}));
   EXPECT_STREQ("soilTensileStrength must be > 0 (Pa)",
                soilbond::validateSoilProperties(rule, SoilProperties{2e3, 35.0, true, 0.0}));
-  const char* unused = soilbond::validateSoilProperties(SoilStrengthRule::Cohesion, SoilProperties{2e3, 35.0, true, 1e3});
+  const char* unused =
+      soilbond::validateSoilProperties(SoilStrengthRule::Cohesion, SoilProperties{2e3, 35.0, true, 1e3});
   ASSERT_NE(nullptr, unused);
   EXPECT_NE(nullptr, std::strstr(unused, "soilTensileStrength"));
 }
