@@ -286,7 +286,7 @@ def check_no_reform():
 def check_moments_off():
     for mode, setting in (("bending", "bending"), ("twist", "twisting")):
         steps = int(2 * BREAK_STEP)
-        variables = dict(rotation_variables(mode, steps))
+        variables = rotation_variables(mode, steps)
         variables[setting] = "off"
         rows, log = run("two_sphere_rotate.in", **variables)
         decktest.require(not log and all(r["intact"] == 1 and r["broken"] == 0 for r in rows),
