@@ -7,8 +7,10 @@
 # the build tree, fixed there for g++ 12, and our files go on top.
 # See README.md beside this file.
 
-set(SOIL_EXTENSION_DIR "${CMAKE_SOURCE_DIR}/src_extension" CACHE PATH
-    "Folder whose top-level *.h and *.cpp files are compiled into liggghts-soil-overlay")
+if(NOT DEFINED SOIL_EXTENSION_DIR)
+  set(SOIL_EXTENSION_DIR "${CMAKE_SOURCE_DIR}/src_extension" CACHE PATH
+      "Folder whose top-level *.h and *.cpp files are compiled into liggghts-soil-overlay")
+endif()
 
 set(_soil_stock_dir "${LIGGGHTS_SOURCE_DIR}/src")
 if(NOT EXISTS "${_soil_stock_dir}/Make.sh" OR NOT EXISTS "${_soil_stock_dir}/lammps.cpp")
@@ -217,7 +219,7 @@ _soil_overlay_contact_models("${_soil_stock_dir}/style_contact_model_user.whitel
 
 set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI REQUIRED COMPONENTS CXX)
-# The modules LIGGGHTS' dump styles use (the ones Debian's libliggghts links).
+# The VTK modules whose headers LIGGGHTS' dump styles include.
 find_package(VTK 9 QUIET COMPONENTS CommonCore CommonDataModel CommonExecutionModel FiltersCore
              IOLegacy IOXML IOParallelXML ParallelCore ParallelMPI)
 find_package(JPEG QUIET)
