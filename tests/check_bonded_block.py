@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """A bonded block dragged until bonds break gives the same broken-bond log on
-1, 2 and 4 MPI ranks, and a run restarted before the failure (written on 2
-ranks, continued on 4) gives the same log as the uninterrupted run."""
+1, 2 and 4 MPI ranks and through every entry point (launcher, LD_PRELOAD,
+source overlay), and a run restarted before the failure (written on 2 ranks,
+continued on 4) gives the same log as the uninterrupted run."""
 import os
 
 import decktest
@@ -26,6 +27,12 @@ def test():
                      "no bond breaks before the restart step %d" % RESTART_STEP)
     for ranks in (2, 4):
         decktest.require(logs[ranks] == logs[1], "broken-bond log on %d ranks identical to 1 rank" % ranks)
+    for entry in decktest.entry_points_available():
+        if entry == "launcher":
+            continue
+        workdir = decktest.run("bonded_block.in", {}, entry, 2)
+        decktest.require(read_log(workdir) == logs[1], "broken-bond log through %s on 2 ranks identical" % entry)
+        decktest.cleanup(workdir)
 
     first = decktest.run("bonded_block.in", {"stage": 1, "restartStep": RESTART_STEP}, "launcher", 2)
     second = decktest.run("bonded_block.in", {"stage": 2}, "launcher", 4, workdir_from=first)
