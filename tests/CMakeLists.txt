@@ -55,3 +55,6 @@ soil_deck_test(parallel_bond.bonded_block_mpi_and_restart check_bonded_block.py)
 include(tillage_tests.cmake)
 include(soil_strength_tests.cmake)
 soil_deck_test(parallel_bond.bad_input check_bond_input.py)
+
+add_test(NAME install.runs_from_prefix
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh" "${PROJECT_BINARY_DIR}")

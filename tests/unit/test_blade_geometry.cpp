@@ -16,6 +16,11 @@
 
 #include "blade_geometry.h"
 
+namespace soil_blade {
+// Readable test names in CTest instead of the spec's raw bytes.
+void PrintTo(const BladeSpec& spec, std::ostream* out) { *out << "rake " << spec.rakeAngleDeg << " deg"; }
+}  // namespace soil_blade
+
 namespace {
 
 using soil_blade::BladeSpec;
@@ -265,7 +270,10 @@ INSTANTIATE_TEST_SUITE_P(Rakes, BladeGeometry,
                                            makeSpec(30.0, 0.005, 0.02, 0.0, -0.2, 0.15),
                                            makeSpec(90.0, 0.02, 0.0, 1.25, 2.0, -0.4),
                                            makeSpec(10.0, 0.01, 0.1, -0.5, 0.0, 0.0),
-                                           makeSpec(75.0, 0.03, 0.05, 0.4, 0.05, 0.25)));
+                                           makeSpec(75.0, 0.03, 0.05, 0.4, 0.05, 0.25)),
+                         [](const ::testing::TestParamInfo<BladeSpec>& info) {
+                           return "rake" + std::to_string(static_cast<int>(info.param.rakeAngleDeg)) + "deg";
+                         });
 
 TEST(BladeSpecValidation, AcceptsTheBoundaryValues) {
   BladeSpec vertical;
