@@ -93,11 +93,8 @@ install(TARGETS liggghts-soil RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/liggghts-soil/examples)
 
 # --- tools, calibration, the source overlay ---------------------------------
-foreach(component src_extension/tools calibration)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt")
-    add_subdirectory(${component})
-  endif()
-endforeach()
+add_subdirectory(src_extension/tools)
+add_subdirectory(calibration)
 
 if(LIGGGHTS_SOURCE_DIR)
   include("${SOIL_EXTENSION_DIR}/cmake/LiggghtsOverlay.cmake")

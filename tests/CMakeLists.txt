@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 find_package(GTest REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+include(GoogleTest)
 
 # --- unit tests of the plain-C++ physics (no LIGGGHTS) ----------------------
 function(soil_unit_test name)
@@ -9,26 +10,19 @@ function(soil_unit_test name)
   target_compile_features(${name} PRIVATE cxx_std_17)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endfunction()
-include(GoogleTest)
 
-foreach(unit IN ITEMS parallel_bond_kernel)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/unit/test_${unit}.cpp")
-    soil_unit_test(test_${unit})
-    target_include_directories(test_${unit} PRIVATE "${SOIL_EXTENSION_DIR}")
-  endif()
-endforeach()
-if(TARGET soil_uee)
-  soil_unit_test(test_uee soil_uee)
-endif()
-if(TARGET soil_blade_geometry)
-  soil_unit_test(test_blade_geometry soil_blade_geometry)
-endif()
+soil_unit_test(test_parallel_bond_kernel)
+target_include_directories(test_parallel_bond_kernel PRIVATE "${SOIL_EXTENSION_DIR}")
+soil_unit_test(test_uee soil_uee)
+soil_unit_test(test_blade_geometry soil_blade_geometry)
 
 # --- deck tests: real LIGGGHTS runs through the entry points ----------------
 set(SOIL_DECK_ENVIRONMENT
   "SOIL_LAUNCHER=$<TARGET_FILE:liggghts-soil>"
   "SOIL_PRELOAD_LIBRARY=$<TARGET_FILE:liggghts_soil_preload>"
   "SOIL_STOCK_LIGGGHTS=/usr/bin/liggghts"
+  "SOIL_BLADE=$<TARGET_FILE:soil-blade>"
+  "SOIL_UEE=$<TARGET_FILE:soil-uee>"
   "PYTHONDONTWRITEBYTECODE=1")
 if(TARGET liggghts-soil-overlay)
   list(APPEND SOIL_DECK_ENVIRONMENT "SOIL_OVERLAY=$<TARGET_FILE:liggghts-soil-overlay>")
