@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 find_package(GTest REQUIRED)
+# Debian's python3: the deck tests plot with its python3-matplotlib.
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the deck tests")
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 include(GoogleTest)
 
@@ -52,3 +54,4 @@ soil_deck_test(parallel_bond.bad_input check_bond_input.py)
 
 add_test(NAME install.runs_from_prefix
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh" "${PROJECT_BINARY_DIR}")
+include(calibration_tests.cmake)
