@@ -447,7 +447,7 @@ inline const char* validateSoilProperties(SoilStrengthRule rule, const SoilPrope
     if (!(soil.soilTensileStrength > 0.0)) return "soilTensileStrength must be > 0 (Pa)";
     // One source of truth: a value the rule would silently ignore is an input error.
     if (rule == SoilStrengthRule::Cohesion)
-      return "soilTensileStrength is not used by strength_rule cohesion (bond strengths = soilCohesion)";
+      return "soilTensileStrength is not used by the cohesion rule (tension_cutoff off: bond strengths = soilCohesion)";
   }
   return nullptr;
 }

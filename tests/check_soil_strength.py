@@ -138,7 +138,7 @@ def test_shear():
                 % loads["compression"], loads, log, "shear", COHESION)
 
 
-TYPE_PAIR = "cohesion cohesion_model parallel_bond/soil, atom types 1-1: "
+TYPE_PAIR = "cohesion_model parallel_bond/soil, atom types 1-1: "
 BAD_INPUTS = [
     ({"frictionAngle": 0}, TYPE_PAIR + "soilFrictionAngle must be in (0, 90) degrees"),
     ({"frictionAngle": -10}, TYPE_PAIR + "soilFrictionAngle must be in (0, 90) degrees"),
@@ -152,7 +152,7 @@ BAD_INPUTS = [
      TYPE_PAIR + "soilTensileStrength must be > 0 (Pa)"),
     ({"extraProperty": property_command("soilTensileStrength", 1500.0),
       "strengthRule": RULE_SETTINGS["cohesion"]},
-     TYPE_PAIR + "soilTensileStrength is not used by strength_rule cohesion"),
+     TYPE_PAIR + "soilTensileStrength is not used by the cohesion rule"),
     ({"extraProperty": property_command("bondNormalStrength", 3000.0)},
      "remove the fix property/global bondNormalStrength (one source of truth)"),
     ({"extraProperty": property_command("bondShearStrength", 3000.0)},
