@@ -1,1 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
+# Deck test of the soil-bin tillage scene (examples/run_tillage.py --reduced).
+# Needs SOIL_BLADE and SOIL_UEE (paths of soil-blade and soil-uee) in the
+# deck-test environment besides SOIL_LAUNCHER.
+soil_deck_test(tillage.reduced_scene check_tillage_reduced.py)

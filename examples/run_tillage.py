@@ -1,0 +1,497 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Pulls the blade through a bonded soil bin and prints the DEM steady draught
+beside the Universal Earthmoving Equation's, for the coarse or the fine soil.
+
+    python3 examples/run_tillage.py --soil coarse [--ranks 2] [--var NAME VALUE ...]
+        [--launcher PATH] [--blade PATH] [--uee PATH] [--output-dir DIR]
+        [--cache-dir DIR] [--reduced]
+
+The deck's inputs, their units and defaults are read from the decks themselves
+(examples/<soil>_soil/soil.in and examples/common/*_inputs.in, soil_properties.in,
+tillage.in); see examples/README.md. Settled, bonded bins are cached by the
+inputs they depend on and reused when only blade, cut or output inputs change.
+
+Importable: run_case() runs one case and returns its results (steady_draught()
+just the mean draught); the calibration calls these."""
+import argparse
+import csv
+import fcntl
+import hashlib
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+EXAMPLES_DIR = os.path.dirname(os.path.abspath(__file__))
+REPO_DIR = os.path.dirname(EXAMPLES_DIR)
+COMMON_DIR = os.path.join(EXAMPLES_DIR, "common")
+SOILS = ("coarse", "fine")
+
+# Which include defines which inputs: soil inputs shape the settled bin and go
+# to both stages; bin inputs only to the bin stage (the cut stage reads the
+# bin's own from bin_state.in); blade and run inputs leave the bin untouched.
+SOIL_INPUT_FILES = ("soil_properties.in",)
+BIN_INPUT_FILES = ("bin_inputs.in",)
+BLADE_INPUT_FILES = ("blade_inputs.in", "tillage.in")
+# Set by this driver, not by --var.
+DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade")
+# Deck files a cached bin was built by: editing one invalidates the cache.
+BIN_DECK_FILES = ("soil_properties.in", "bin_inputs.in", "bin.in", "settle.in", "soil_model.in",
+                  "bonding.in", "tillage.in")
+STRING_VARIABLES = {"bondStrengthRule": ("tension_cutoff", "cohesion", "mohr_coulomb")}
+
+# The reduced scene of the test suite: a small bin of large particles and a
+# shallower cut, about 4.5k particles.
+REDUCED_VARIABLES = {
+    "binLength": "0.6", "binWidth": "0.4", "binSoilDepth": "0.15", "particleDiameter": "0.02",
+    "bladeDepth": "0.1", "cutLength": "0.3", "steadyStartDistance": "0.15",
+}
+
+# An input is an index variable with a comment (its meaning and unit); loop
+# variables of the decks have none.
+VARIABLE_LINE = re.compile(r"^variable\s+(\w+)\s+index\s+(\S+)\s*#\s*(.*)$")
+STEADY_LINE = re.compile(r"^steady draught: mean (\S+) N, std (\S+) N, vertical mean (\S+) N, "
+                         r"over (\S+) samples of (\S+) s from blade edge travel (\S+) m to (\S+) m")
+BIN_LINE = re.compile(r"^bin: (\S+) particles, particle density (\S+) kg/m\^3, bulk density (\S+) "
+                      r"kg/m\^3 \(core\), (\S+) kg/m\^3 \(whole bin\)")
+PARTICLES_LINE = re.compile(r"^particles: (\S+) at the start of the cut, (\S+) at its end")
+PROGRESS_LINE = re.compile(r"^progress: (\S+)% of the cut, blade edge at (\S+) m, draught (\S+) N")
+LOOP_LINE = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+SETTLING_LINE = re.compile(r"^settling: t = (\S+) s, kinetic energy ratio (\S+) \(settled below (\S+)\)")
+
+
+class TillageError(Exception):
+    """A failure with a message for the user; exit code 2 for bad input, 1 otherwise."""
+
+    def __init__(self, message, exit_code=1):
+        super().__init__(message)
+        self.exit_code = exit_code
+
+
+def read_inputs(path):
+    """{name: (default, comment)} of the `variable NAME index DEFAULT # comment` lines."""
+    inputs = {}
+    with open(path) as handle:
+        for line in handle:
+            match = VARIABLE_LINE.match(line.strip())
+            if match:
+                inputs[match.group(1)] = (match.group(2), match.group(3))
+    return inputs
+
+
+def soil_file(soil):
+    return os.path.join(EXAMPLES_DIR, "%s_soil" % soil, "soil.in")
+
+
+def deck_inputs(soil):
+    """The deck's inputs by class: {'soil'|'bin'|'blade': {name: (default, comment)}}.
+    A soil file's value overrides the common default of the same name."""
+    classes = {"soil": {}, "bin": {}, "blade": {}}
+    for cls, files in (("soil", SOIL_INPUT_FILES), ("bin", BIN_INPUT_FILES),
+                       ("blade", BLADE_INPUT_FILES)):
+        for name in files:
+            classes[cls].update(read_inputs(os.path.join(COMMON_DIR, name)))
+    for name, value in read_inputs(soil_file(soil)).items():
+        for inputs in classes.values():
+            if name in inputs:
+                inputs[name] = value
+    for inputs in classes.values():
+        for name in DRIVER_VARIABLES:
+            inputs.pop(name, None)
+    return classes
+
+
+def check_variables(soil, variables):
+    """Unknown names and non-numeric values are errors here; ranges are checked by the deck."""
+    classes = deck_inputs(soil)
+    known = {name: value for inputs in classes.values() for name, value in inputs.items()}
+    for name, value in variables.items():
+        if name in DRIVER_VARIABLES:
+            raise TillageError("--var %s is set by run_tillage.py itself" % name, 2)
+        if name not in known:
+            raise TillageError("unknown deck variable %r (known: %s)" % (name, ", ".join(sorted(known))), 2)
+        if name in STRING_VARIABLES:
+            if value not in STRING_VARIABLES[name]:
+                raise TillageError("--var %s %s: valid values are %s"
+                                   % (name, value, ", ".join(STRING_VARIABLES[name])), 2)
+            continue
+        try:
+            number = float(value)
+        except ValueError:
+            number = float("nan")
+        if not math.isfinite(number):
+            raise TillageError("--var %s %s: a number is needed (%s)" % (name, value, known[name][1]), 2)
+    return classes
+
+
+def effective_value(classes, variables, name):
+    """The value the deck will use for a literal-default input."""
+    if name in variables:
+        return variables[name]
+    for inputs in classes.values():
+        if name in inputs:
+            return inputs[name][0]
+    raise KeyError(name)
+
+
+def file_digest(paths):
+    digest = hashlib.sha256()
+    for path in paths:
+        with open(path, "rb") as handle:
+            digest.update(handle.read())
+    return digest.hexdigest()
+
+
+def bin_key(soil, classes, variables):
+    """Cache key of the settled bin: soil, the soil and bin inputs given, the deck files."""
+    shaping = {name: value for name, value in variables.items()
+               if name in classes["soil"] or name in classes["bin"]}
+    files = [soil_file(soil)] + [os.path.join(COMMON_DIR, name) for name in BIN_DECK_FILES]
+    text = json.dumps({"soil": soil, "inputs": shaping, "decks": file_digest(files)}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16], shaping
+
+
+def find_tool(explicit, env_name, name, build_path):
+    """An explicit path, else $env_name, else PATH, else the default build tree."""
+    for candidate in (explicit, os.environ.get(env_name)):
+        if candidate:
+            if not os.access(candidate, os.X_OK):
+                raise TillageError("%s %s is not an executable file" % (name, candidate), 2)
+            return os.path.abspath(candidate)
+    on_path = shutil.which(name)
+    if on_path:
+        return on_path
+    built = os.path.join(REPO_DIR, "build", build_path)
+    if os.access(built, os.X_OK):
+        return built
+    raise TillageError("cannot find %s: pass its path (or set %s)" % (name, env_name), 2)
+
+
+def loop_statistics(lines):
+    """Steps, particle-steps and LIGGGHTS loop wall time (s) summed over the runs of a stage."""
+    steps = particle_steps = seconds = 0.0
+    ranks = 1
+    for line in lines:
+        match = LOOP_LINE.match(line)
+        if match:
+            seconds += float(match.group(1))
+            ranks = int(match.group(2))
+            steps += int(match.group(3))
+            particle_steps += int(match.group(3)) * int(match.group(4))
+    rate = particle_steps / seconds / ranks if seconds > 0 else float("nan")
+    return {"steps": int(steps), "particle_steps": particle_steps, "loop_s": seconds,
+            "particle_steps_per_s_per_rank": rate}
+
+
+def format_duration(seconds):
+    seconds = int(round(seconds))
+    return "%d:%02d" % (seconds // 60, seconds % 60)
+
+
+def run_deck(soil, stage, variables, workdir, bin_dir, ranks, launcher, log_path, report):
+    """Runs one stage of the deck in workdir; returns its screen output lines."""
+    command = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)]
+    if shutil.which("stdbuf"):
+        command += ["stdbuf", "-oL"]  # progress lines arrive as they are printed
+    command += [launcher, "-in", soil_file(soil), "-log", "none",
+                "-var", "examplesDir", EXAMPLES_DIR, "-var", "stage", stage, "-var", "binDir", bin_dir]
+    for name, value in variables.items():
+        command += ["-var", name, str(value)]
+    lines = []
+    started = time.time()
+    cut_started = None
+    last_settling_report = 0.0
+    with open(log_path, "w") as log:
+        log.write("# " + " ".join(command) + "\n")
+        process = subprocess.Popen(command, cwd=workdir, stdout=subprocess.PIPE,
+                                   stderr=subprocess.STDOUT, encoding="utf-8", errors="replace")
+        for line in process.stdout:
+            log.write(line)
+            line = line.rstrip("\n")
+            lines.append(line)
+            settling = SETTLING_LINE.match(line)
+            progress = PROGRESS_LINE.match(line)
+            if settling and time.time() - last_settling_report >= 5.0:  # a line every 5 s at most
+                last_settling_report = time.time()
+                report("  settling: simulated %.3f s, kinetic energy ratio %.2e (target %s), elapsed %s"
+                       % (float(settling.group(1)), float(settling.group(2)), settling.group(3),
+                          format_duration(time.time() - started)))
+            elif progress:
+                now = time.time()
+                if cut_started is None:
+                    cut_started = now
+                percent = float(progress.group(1))
+                elapsed = now - cut_started
+                remaining = elapsed * (100.0 - percent) / percent if percent > 0 else float("nan")
+                report("  cut %5.1f%% | blade edge %6.3f m | draught %7.1f N | elapsed %s | remaining ~%s"
+                       % (percent, float(progress.group(2)), float(progress.group(3)),
+                          format_duration(now - started), format_duration(remaining)))
+            elif line.startswith(("bin:", "bonds:", "time step", "steady draught", "particles:", "WARNING")):
+                report("  " + line)
+        returncode = process.wait()
+    errors = [line for line in lines if "ERROR" in line]
+    if returncode != 0 or errors:
+        detail = "\n".join(errors) if errors else "\n".join(lines[-20:])
+        raise TillageError("LIGGGHTS failed in stage %s (exit code %d); log: %s\n%s"
+                           % (stage, returncode, log_path, detail))
+    return lines
+
+
+def cached_bin(soil, classes, variables, ranks, launcher, cache_dir, log_path, report):
+    """Directory of the settled, bonded bin for these inputs, built if missing
+    (its screen output in log_path, and in the cache entry once built)."""
+    key, shaping = bin_key(soil, classes, variables)
+    entry = os.path.join(cache_dir, "%s-%s" % (soil, key))
+    os.makedirs(cache_dir, exist_ok=True)
+    # One builder per bin: parallel runs of a calibration wait for each other.
+    with open(entry + ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if os.path.exists(os.path.join(entry, "bin.restart")):
+            report("bin: reusing %s" % entry)
+            shutil.copy(os.path.join(entry, "bin.log"), log_path)
+            return entry
+        report("bin: building %s (settling and bonding)" % entry)
+        build = tempfile.mkdtemp(prefix=os.path.basename(entry) + ".", dir=cache_dir)
+        try:
+            run_deck(soil, "bin", variables, build, build, ranks, launcher, log_path, report)
+            shutil.copy(log_path, os.path.join(build, "bin.log"))
+            with open(os.path.join(build, "inputs.json"), "w") as handle:
+                json.dump({"soil": soil, "inputs": shaping, "ranks": ranks}, handle, indent=1)
+            os.rename(build, entry)
+        except BaseException:
+            shutil.rmtree(build, ignore_errors=True)
+            raise
+    return entry
+
+
+def uee_draughts(uee, classes, variables):
+    """Draught F (N) of the narrow (McKyes-Ali) and wide (2-D) UEE for the deck's
+    soil and tool; a model the inputs are outside of gives its message instead."""
+    def value(name):
+        return effective_value(classes, variables, name)
+    arguments = [uee, "--width", value("bladeWidth"), "--rake", value("bladeRakeAngle"),
+                 "--depth", value("bladeDepth"), "--density", value("soilBulkDensity"),
+                 "--cohesion", value("soilCohesion"), "--phi", value("soilFrictionAngle"),
+                 "--delta", value("soilToolFrictionAngle"), "--speed", value("bladeSpeed"), "--csv"]
+    draughts = {}
+    for model in ("narrow", "wide"):
+        proc = subprocess.run(arguments + ["--model", model], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, encoding="utf-8")
+        if proc.returncode == 0:
+            draughts[model] = float(next(csv.DictReader(proc.stdout.splitlines()))["F_N"])
+        else:
+            draughts[model] = proc.stderr.strip() or "soil-uee exit code %d" % proc.returncode
+    return draughts
+
+
+def read_series(path):
+    with open(path) as handle:
+        rows = list(csv.DictReader(handle))
+    return {name: [float(row[name]) for row in rows] for name in rows[0]} if rows else {}
+
+
+def plot_forces(series, result, path):
+    """PNG of the blade force history with the steady window and the UEE draughts."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise TillageError("the force plot needs matplotlib: run with Debian's /usr/bin/python3 "
+                           "(package python3-matplotlib)")
+
+    figure, (forces, bonds) = plt.subplots(2, 1, sharex=True, figsize=(8, 6.5),
+                                           gridspec_kw={"height_ratios": [3, 1]})
+    x = series["blade_x_m"]
+    forces.plot(x, series["draught_N"], label="draught (horizontal)", color="tab:blue")
+    forces.plot(x, series["vertical_N"], label="vertical (down)", color="tab:orange")
+    forces.plot(x, series["lateral_N"], label="lateral", color="tab:gray", linewidth=0.8)
+    start, end = result["steady_window_m"]
+    forces.axvspan(start, end, color="tab:blue", alpha=0.08, label="steady window")
+    forces.hlines(result["draught_mean_N"], start, end, color="tab:blue", linestyles="--",
+                  label="DEM steady draught %.0f ± %.0f N" % (result["draught_mean_N"], result["draught_std_N"]))
+    for model, style in (("narrow", ":"), ("wide", "-.")):
+        if isinstance(result["uee_draught_N"][model], str):
+            continue
+        forces.axhline(result["uee_draught_N"][model], color="black", linestyle=style, linewidth=1,
+                       label="UEE %s %.0f N" % (model, result["uee_draught_N"][model]))
+    forces.set_ylabel("force on the blade (N)")
+    forces.set_title("%s soil: blade force, %g s averages" % (result["soil"], result["output_interval_s"]))
+    forces.legend(fontsize=8, loc="upper left")
+    forces.grid(alpha=0.3)
+    bonds.plot(x, series["broken_bonds"], color="tab:red")
+    bonds.set_ylabel("broken bonds")
+    bonds.set_xlabel("cutting-edge position x (m), bin from x = 0")
+    bonds.grid(alpha=0.3)
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+
+
+def write_broken_bond_vtk(csv_path, vtk_path):
+    """Legacy-VTK point cloud of the broken bonds (position, step, mode)."""
+    modes = {"tension": 1, "shear": 2, "bending": 3, "twist": 4}
+    with open(csv_path) as handle:
+        rows = list(csv.DictReader(handle))
+    with open(vtk_path, "w") as out:
+        out.write("# vtk DataFile Version 3.0\nbroken bonds\nASCII\nDATASET POLYDATA\n")
+        out.write("POINTS %d double\n" % len(rows))
+        for row in rows:
+            out.write("%s %s %s\n" % (row["x_m"], row["y_m"], row["z_m"]))
+        out.write("VERTICES %d %d\n" % (len(rows), 2 * len(rows)))
+        for k in range(len(rows)):
+            out.write("1 %d\n" % k)
+        out.write("POINT_DATA %d\nSCALARS step int 1\nLOOKUP_TABLE default\n" % len(rows))
+        for row in rows:
+            out.write("%s\n" % row["step"])
+        out.write("SCALARS mode int 1\nLOOKUP_TABLE default\n")
+        for row in rows:
+            out.write("%d\n" % modes[row["mode"]])
+
+
+def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
+             output_dir=None, cache_dir=None, reduced=False, report=print):
+    """Runs one tillage case and returns a dict of results: the steady draught
+    (draught_mean_N, draught_std_N, its window and sample count), vertical
+    mean, bulk density, particle counts, UEE draughts, wall times, file paths.
+    Raises TillageError on failure."""
+    if soil not in SOILS:
+        raise TillageError("--soil must be one of %s (got %r)" % (", ".join(SOILS), soil), 2)
+    if int(ranks) < 1:
+        raise TillageError("--ranks must be >= 1 (got %s)" % ranks, 2)
+    given = dict(REDUCED_VARIABLES) if reduced else {}
+    given.update({name: str(value) for name, value in (variables or {}).items()})
+    classes = check_variables(soil, given)
+    launcher = find_tool(launcher, "SOIL_LAUNCHER", "liggghts-soil", "liggghts-soil")
+    blade = find_tool(blade, "SOIL_BLADE", "soil-blade", "src_extension/tools/soil-blade")
+    uee = find_tool(uee, "SOIL_UEE", "soil-uee", "calibration/soil-uee")
+    if not shutil.which("mpirun"):
+        raise TillageError("mpirun is not on PATH (Debian package openmpi-bin)", 2)
+    output_dir = os.path.abspath(output_dir or os.path.join(
+        EXAMPLES_DIR, "output", "%s_soil%s" % (soil, "_reduced" if reduced else "")))
+    cache_dir = os.path.abspath(cache_dir or os.environ.get("SOIL_BIN_CACHE") or
+                                os.path.join(EXAMPLES_DIR, "output", "bins"))
+    os.makedirs(output_dir, exist_ok=True)
+    # No result or VTK frame of an earlier case may pass for this one's.
+    shutil.rmtree(os.path.join(output_dir, "vtk"), ignore_errors=True)
+    if os.path.exists(os.path.join(output_dir, "result.json")):
+        os.remove(os.path.join(output_dir, "result.json"))
+    deck_variables = dict(given, soilBlade=blade)
+
+    started = time.time()
+    bin_dir = cached_bin(soil, classes, deck_variables, ranks, launcher, cache_dir,
+                         os.path.join(output_dir, "bin.log"), report)
+    bin_seconds = time.time() - started
+    cut_variables = {name: value for name, value in deck_variables.items() if name not in classes["bin"]}
+    cut_started = time.time()
+    lines = run_deck(soil, "cut", cut_variables, output_dir, bin_dir, ranks, launcher,
+                     os.path.join(output_dir, "cut.log"), report)
+    cut_seconds = time.time() - cut_started
+
+    with open(os.path.join(bin_dir, "bin.log")) as handle:
+        bin_lines = handle.read().splitlines()
+    found = {}
+    for line in lines:
+        for name, pattern in (("steady", STEADY_LINE), ("bin", BIN_LINE), ("particles", PARTICLES_LINE)):
+            match = pattern.match(line)
+            if match:
+                found[name] = [float(v) for v in match.groups()]
+    if set(found) != {"steady", "bin", "particles"}:
+        raise TillageError("the cut ran but its summary lines are missing; log: %s"
+                           % os.path.join(output_dir, "cut.log"))
+    mean, std, vertical, samples, interval, window_start, window_end = found["steady"]
+    result = {
+        "soil": soil, "reduced": reduced, "variables": given, "ranks": ranks,
+        "draught_mean_N": mean, "draught_std_N": std, "vertical_mean_N": vertical,
+        "steady_samples": int(samples), "output_interval_s": interval,
+        "steady_window_m": [window_start, window_end],
+        "particles": int(found["bin"][0]), "particle_density_kg_m3": found["bin"][1],
+        "bulk_density_core_kg_m3": found["bin"][2], "bulk_density_bin_kg_m3": found["bin"][3],
+        "particles_at_end": int(found["particles"][1]),
+        "uee_draught_N": uee_draughts(uee, classes, given), "bin_dir": bin_dir,
+        "bin_wall_s": bin_seconds, "cut_wall_s": cut_seconds,
+        "bin_loops": loop_statistics(bin_lines), "cut_loops": loop_statistics(lines),
+        "series_csv": os.path.join(output_dir, "tillage.csv"),
+        "broken_bonds_csv": os.path.join(output_dir, "broken.csv"),
+        "plot_png": os.path.join(output_dir, "force_history.png"),
+    }
+    if not math.isfinite(mean):
+        raise TillageError("the steady draught is not finite (%s); log: %s" % (mean, os.path.join(output_dir, "cut.log")))
+    plot_forces(read_series(result["series_csv"]), result, result["plot_png"])
+    if float(effective_value(classes, given, "vtk")) == 1:
+        write_broken_bond_vtk(result["broken_bonds_csv"], os.path.join(output_dir, "vtk", "broken_bonds.vtk"))
+    with open(os.path.join(output_dir, "result.json"), "w") as handle:
+        json.dump(result, handle, indent=1)
+    return result
+
+
+def steady_draught(soil, variables=None, **options):
+    """The DEM steady-state draught (N) of one case; options as run_case()."""
+    return run_case(soil, variables, **options)["draught_mean_N"]
+
+
+def uee_line(model, name, draught, mean):
+    if isinstance(draught, str):
+        return "UEE draught %-7s not defined for these inputs: %s" % (model, draught)
+    return "UEE draught %-7s %8.1f N  (%s)  DEM/UEE %.2f" % (model, draught, name, mean / draught)
+
+
+def summary(result):
+    v = result["variables"]
+    mean, uee = result["draught_mean_N"], result["uee_draught_N"]
+    start, end = result["steady_window_m"]
+    lines = [
+        "%s soil%s: %d particles, bulk density %.0f kg/m^3 (core; whole bin %.0f), particle density %.0f kg/m^3"
+        % (result["soil"], " (reduced scene)" if result["reduced"] else "", result["particles"],
+           result["bulk_density_core_kg_m3"], result["bulk_density_bin_kg_m3"], result["particle_density_kg_m3"]),
+        "DEM steady draught  %8.1f N  (std %.1f N over %d samples of %g s, blade edge %.3g-%.3g m; vertical %.1f N)"
+        % (mean, result["draught_std_N"], result["steady_samples"], result["output_interval_s"], start, end,
+           result["vertical_mean_N"]),
+        uee_line("narrow", "McKyes & Ali side crescents", uee["narrow"], mean),
+        uee_line("wide", "2-D wedge", uee["wide"], mean),
+        "wall time: bin %s, cut %s; files: %s, %s" % (format_duration(result["bin_wall_s"]),
+                                                     format_duration(result["cut_wall_s"]),
+                                                     result["series_csv"], result["plot_png"]),
+    ]
+    for stage in ("bin", "cut"):
+        loops = result[stage + "_loops"]
+        lines.append("%s stage: %d steps, %.3g particle-steps in %.0f s of LIGGGHTS loops, %.3g particle-steps/s per rank"
+                     % (stage, loops["steps"], loops["particle_steps"], loops["loop_s"],
+                        loops["particle_steps_per_s_per_rank"]))
+    if v:
+        lines.insert(1, "inputs given: " + " ".join("%s=%s" % item for item in sorted(v.items())))
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--soil", required=True, choices=SOILS)
+    parser.add_argument("--ranks", type=int, default=2, help="MPI ranks (default 2)")
+    parser.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
+                        help="set a deck variable (repeatable); see examples/README.md")
+    parser.add_argument("--launcher", help="liggghts-soil (default $SOIL_LAUNCHER, PATH, build/)")
+    parser.add_argument("--blade", help="soil-blade (default $SOIL_BLADE, PATH, build/)")
+    parser.add_argument("--uee", help="soil-uee (default $SOIL_UEE, PATH, build/)")
+    parser.add_argument("--output-dir", help="default examples/output/<soil>_soil[_reduced]")
+    parser.add_argument("--cache-dir", help="settled bins (default $SOIL_BIN_CACHE or examples/output/bins)")
+    parser.add_argument("--reduced", action="store_true", help="the small test scene")
+    args = parser.parse_args(argv)
+    try:
+        result = run_case(args.soil, dict(args.var), args.ranks, args.launcher, args.blade, args.uee,
+                          args.output_dir, args.cache_dir, args.reduced)
+    except TillageError as failure:
+        print("run_tillage.py: error: %s" % failure, file=sys.stderr)
+        return failure.exit_code
+    print(summary(result))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

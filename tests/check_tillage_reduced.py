@@ -1,0 +1,123 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""The reduced tillage scene (examples/run_tillage.py --reduced, coarse soil,
+2 MPI ranks, a fresh bin cache) runs end to end, and:
+  - loses no particle;
+  - the blade force is nil before the blade reaches the soil and rises after;
+  - the steady draught is finite and positive;
+  - every bond breaks within BREAK_REACH_DEPTHS working depths of the volume
+    the blade swept;
+  - a second case that changes only the blade speed reuses the cached bin.
+Bad input (a negative working depth, an unknown variable) fails with a
+message naming the variable, through the driver and through the deck itself.
+Tools from the environment: SOIL_LAUNCHER, SOIL_BLADE, SOIL_UEE. The driver
+runs under Debian's /usr/bin/python3, which has matplotlib for its plot."""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import decktest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DRIVER = os.path.join(ROOT, "examples", "run_tillage.py")
+DRIVER_PYTHON = "/usr/bin/python3" if os.access("/usr/bin/python3", os.X_OK) else sys.executable
+sys.path.insert(0, os.path.join(ROOT, "examples"))
+import run_tillage  # noqa: E402  (its tables; the runs go through the command line)
+
+# The failure zone of a blade reaches about one working depth ahead and aside
+# (UEE crescent radius D(cot alpha + cot beta)); twice that is the stated limit.
+BREAK_REACH_DEPTHS = 2.0
+RANKS = 2
+
+
+def driver(output_dir, cache_dir, *extra, ranks=RANKS):
+    """Runs run_tillage.py --soil coarse --reduced; returns (exit code, screen text)."""
+    command = [DRIVER_PYTHON, DRIVER, "--soil", "coarse", "--reduced", "--ranks", str(ranks),
+               "--launcher", os.environ["SOIL_LAUNCHER"], "--blade", os.environ["SOIL_BLADE"],
+               "--uee", os.environ["SOIL_UEE"], "--output-dir", output_dir, "--cache-dir", cache_dir]
+    proc = subprocess.run(command + list(extra), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          encoding="utf-8", errors="replace", timeout=600)
+    return proc.returncode, proc.stdout
+
+
+def run_case(output_dir, cache_dir, *extra):
+    code, text = driver(output_dir, cache_dir, *extra)
+    print(text[-1500:])
+    if code != 0:
+        raise decktest.DeckFailure("run_tillage.py %s failed (exit %d):\n%s" % (" ".join(extra), code, text[-3000:]))
+    with open(os.path.join(output_dir, "result.json")) as handle:
+        return json.load(handle)
+
+
+def swept_distance(point, box):
+    """Distance of a point from an axis-aligned box ((lo, hi) per axis)."""
+    return math.sqrt(sum(max(lo - p, 0.0, p - hi) ** 2 for p, (lo, hi) in zip(point, box)))
+
+
+def check_bad_input(workdir):
+    for extra, expected in ((["--var", "bladeDepth", "-0.1"], "bladeDepth = -0.1 m is outside its valid range"),
+                            (["--var", "bladeDepht", "0.1"], "unknown deck variable 'bladeDepht'"),
+                            (["--var", "bladeRakeAngle", "steep"], "--var bladeRakeAngle steep: a number is needed")):
+        code, text = driver(os.path.join(workdir, "bad"), os.path.join(workdir, "bad-bins"), *extra, ranks=1)
+        decktest.require(code != 0 and expected in text,
+                         "driver with %s fails with %r (exit %d)" % (" ".join(extra), expected, code))
+    deck = subprocess.run(["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "1",
+                           os.environ["SOIL_LAUNCHER"], "-in", os.path.join(ROOT, "examples", "coarse_soil", "soil.in"),
+                           "-log", "none", "-var", "examplesDir", os.path.join(ROOT, "examples"),
+                           "-var", "bladeDepth", "-0.1"],
+                          cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8",
+                          timeout=120)
+    decktest.require(deck.returncode != 0 and "ERROR: bladeDepth = -0.1 m is outside its valid range" in deck.stdout,
+                     "the deck run by hand with bladeDepth -0.1 stops with an ERROR naming bladeDepth")
+
+
+def test():
+    workdir = tempfile.mkdtemp(prefix="soil-tillage-reduced-")
+    check_bad_input(workdir)
+    cache = os.path.join(workdir, "bins")
+    result = run_case(os.path.join(workdir, "case"), cache)
+    series = run_tillage.read_series(result["series_csv"])
+
+    decktest.require(result["particles_at_end"] == result["particles"] and
+                     set(series["particles"]) == {float(result["particles"])},
+                     "no particle lost: %d at the start, %d at the end" % (result["particles"],
+                                                                        result["particles_at_end"]))
+    mean, std = result["draught_mean_N"], result["draught_std_N"]
+    decktest.require(math.isfinite(mean) and math.isfinite(std) and mean > 0 and mean > 2 * std,
+                     "steady draught finite and positive: %.1f N (std %.1f N)" % (mean, std))
+    x, draught = series["blade_x_m"], series["draught_N"]
+    before = [f for xi, f in zip(x, draught) if xi < 0.0]
+    entry = [f for xi, f in zip(x, draught) if 0.0 <= xi < 0.05]
+    decktest.require(before and max(abs(f) for f in before) < 0.01 * mean,
+                     "no force before the blade reaches the soil (max %.3g N)" % max(abs(f) for f in before))
+    decktest.require(entry and sum(entry) / len(entry) < 0.5 * mean,
+                     "the force rises after engagement: %.1f N over the first 0.05 m, %.1f N steady"
+                     % (sum(entry) / len(entry), mean))
+
+    v = dict(run_tillage.REDUCED_VARIABLES)
+    depth, width = float(v["bladeDepth"]), 0.1
+    surface, reach = float(v["binSoilDepth"]), BREAK_REACH_DEPTHS * depth
+    # The blade's path: from behind the bin (its whole length leans back) to
+    # the end of the cut, its width, from the tip depth to the face top.
+    swept = ((-1.0, float(v["cutLength"])), (-0.5 * width, 0.5 * width), (surface - depth, surface + 0.05))
+    with open(result["broken_bonds_csv"]) as handle:
+        breaks = list(csv.DictReader(handle))
+    distances = sorted(swept_distance((float(b["x_m"]), float(b["y_m"]), float(b["z_m"])), swept)
+                       for b in breaks)
+    decktest.require(len(breaks) > 100 and distances[-1] <= reach,
+                     "%d bonds broke, all within %.2f m (%g D) of the swept blade volume: farthest %.3f m, "
+                     "99th percentile %.3f m" % (len(breaks), reach, BREAK_REACH_DEPTHS, distances[-1],
+                                                 distances[int(0.99 * (len(distances) - 1))]))
+
+    faster = run_case(os.path.join(workdir, "faster"), cache, "--var", "bladeSpeed", "1.5")
+    bins = [name for name in os.listdir(cache) if os.path.isdir(os.path.join(cache, name))]
+    decktest.require(faster["bin_dir"] == result["bin_dir"] and len(bins) == 1,
+                     "a blade-only change (bladeSpeed 1.5 m/s) reuses the cached bin %s" % result["bin_dir"])
+    decktest.cleanup(workdir)
+
+
+if __name__ == "__main__":
+    decktest.main(test)
