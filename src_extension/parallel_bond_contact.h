@@ -213,6 +213,15 @@ class ParallelBondCohesion : public CohesionModelBase {
     error->all(FLERR, message);
   }
 
+  // Contact spring (N/m) of hooke/stiffness, which acts in parallel with the
+  // bond; 0 for models whose stiffness follows from the overlap (hooke, hertz).
+  double contactStiffness(const char *name, int a, int b)
+  {
+    Fix *fix = modify->find_fix_property(name, "property/global", "peratomtypepair", ntypes,
+                                         ntypes, modelName, false);
+    return fix ? static_cast<FixPropertyGlobal *>(fix)->compute_array(a - 1, b - 1) : 0.0;
+  }
+
   // Widens the neighbour reach just as far as an intact bond can stretch, and
   // checks the time step against the bonded pair's stiffest vibration.
   void checkReachAndTimeStep()
@@ -239,7 +248,9 @@ class ParallelBondCohesion : public CohesionModelBase {
         const soilbond::BondedPairInertia pair = {minMass, minMass, inertia, inertia,
                                                   minRadius, minRadius};
         criticalStep = std::min(criticalStep,
-                                soilbond::bondCriticalTimeSteps(pair, 0.0, 0.0, p).critical);
+                                soilbond::bondCriticalTimeSteps(pair, contactStiffness("kn", a, b),
+                                                                contactStiffness("kt", a, b), p)
+                                    .critical);
       }
 
     const FixParallelBondCreate *fix = static_cast<FixParallelBondCreate *>(
@@ -264,7 +275,8 @@ class ParallelBondCohesion : public CohesionModelBase {
       char message[512];
       snprintf(message, sizeof(message),
                "%s: time step %g s is above the critical time step of the bonded "
-               "particles, %g s (smallest particle, bond springs in translation and rotation)",
+               "particles, %g s (smallest particle; bond and contact springs in translation, "
+               "bond springs in rotation)",
                modelName, update->dt, criticalStep);
       if (criticalTimeStepError)
         error->all(FLERR, message);
