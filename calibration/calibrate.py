@@ -14,6 +14,7 @@ import argparse
 import concurrent.futures
 import csv
 import datetime
+import glob
 import hashlib
 import json
 import math
@@ -47,8 +48,12 @@ class DraughtRuns:
     def __init__(self, soil, options):
         self.soil = soil
         self.options = options
+        # The decks and the driver are part of the key: a changed deck is a new run.
+        decks = sorted(glob.glob(os.path.join(ROOT, "examples", "common", "*.in")) +
+                       [os.path.join(ROOT, "examples", soil + "_soil", "soil.in"),
+                        os.path.join(ROOT, "examples", "run_tillage.py")])
         self.settings = {"variables": dict(options.var), "reduced": options.reduced,
-                         "ranks": options.ranks}
+                         "ranks": options.ranks, "decks": run_tillage.file_digest(decks)}
         self.cache_dir = os.path.join(options.cache_dir, soil)
         os.makedirs(self.cache_dir, exist_ok=True)
         self.results = {}
