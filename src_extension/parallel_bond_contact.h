@@ -38,7 +38,7 @@ class ParallelBondCohesion : public CohesionModelBase {
     : CohesionModelBase(lmp, hsetup, cmb), strengthSource(source), modelName(modelName),
       isWall(cmb->is_wall()), historyOffset(-1), bending(true), twisting(true),
       criticalTimeStepError(true), tensionCutoff(true), mohrCoulomb(false), ntypes(0),
-      bondFix(NULL), creating(false), stepTime(0.0), reachFactorSq(0.0)
+      bondFix(NULL), creating(false), stepTime(0.0)
   {
     if (isWall) return;  // bonds join particles only: no wall history
     // Stored in the frame of the lower-tag atom, so no entry flips with pair order.
@@ -68,9 +68,7 @@ class ParallelBondCohesion : public CohesionModelBase {
   {
     if (isWall) return;
     ntypes = atom->ntypes;
-    const std::vector<soilbond::BondParameters> defaults(
-        (ntypes + 1) * (ntypes + 1), soilbond::BondParameters());
-    parameters = defaults;
+    parameters.assign((ntypes + 1) * (ntypes + 1), soilbond::BondParameters());
     double **radiusMultiplier = connectPairProperty(registry, "bondRadiusMultiplier");
     double **normalStiffness = connectPairProperty(registry, "bondNormalStiffness");
     double **shearStiffness = connectPairProperty(registry, "bondShearStiffness");
@@ -198,12 +196,14 @@ class ParallelBondCohesion : public CohesionModelBase {
       }
   }
 
-  bool propertyDefined(const char *name)
+  // The per-type-pair fix property/global NAME, or NULL (absent is an answer, not an error).
+  FixPropertyGlobal *findPairProperty(const char *name)
   {
-    // errorflag false: absent is an answer, not an error.
-    return modify->find_fix_property(name, "property/global", "peratomtypepair", 0, 0,
-                                     modelName, false) != NULL;
+    return static_cast<FixPropertyGlobal *>(modify->find_fix_property(
+        name, "property/global", "peratomtypepair", 0, 0, modelName, false));
   }
+
+  bool propertyDefined(const char *name) { return findPairProperty(name) != NULL; }
 
   void failForTypePair(const char *problem, int a, int b)
   {
@@ -217,9 +217,8 @@ class ParallelBondCohesion : public CohesionModelBase {
   // bond; 0 for models whose stiffness follows from the overlap (hooke, hertz).
   double contactStiffness(const char *name, int a, int b)
   {
-    Fix *fix = modify->find_fix_property(name, "property/global", "peratomtypepair", ntypes,
-                                         ntypes, modelName, false);
-    return fix ? static_cast<FixPropertyGlobal *>(fix)->compute_array(a - 1, b - 1) : 0.0;
+    FixPropertyGlobal *fix = findPairProperty(name);
+    return fix ? fix->compute_array(a - 1, b - 1) : 0.0;
   }
 
   // Widens the neighbour reach just as far as an intact bond can stretch, and
@@ -238,15 +237,15 @@ class ParallelBondCohesion : public CohesionModelBase {
     if (range[0] >= 1e300) return;  // no particles yet: checked again at the next run
     const double minRadius = range[0], minMass = range[1], maxRadius = -range[2];
 
+    const double inertia = 0.4 * minMass * minRadius * minRadius;
+    const soilbond::BondedPairInertia pair = {minMass, minMass, inertia, inertia, minRadius,
+                                              minRadius};
     double maxStretch = 0.0;
     double criticalStep = 1e300;
     for (int a = 1; a <= ntypes; a++)
       for (int b = 1; b <= ntypes; b++) {
         const soilbond::BondParameters &p = pairParameters(a, b);
         maxStretch = std::max(maxStretch, soilbond::maxIntactStretch(p));
-        const double inertia = 0.4 * minMass * minRadius * minRadius;
-        const soilbond::BondedPairInertia pair = {minMass, minMass, inertia, inertia,
-                                                  minRadius, minRadius};
         criticalStep = std::min(criticalStep,
                                 soilbond::bondCriticalTimeSteps(pair, contactStiffness("kn", a, b),
                                                                 contactStiffness("kt", a, b), p)
@@ -257,11 +256,11 @@ class ParallelBondCohesion : public CohesionModelBase {
         modify->find_fix_style("parallel_bond/create", 0));
     const double gap = fix ? fix->bondingGap() : 0.0;
     // Furthest intact bond: created at (1+G)(r_i+r_j), stretched by maxStretch.
+    // Beyond that the kernel breaks it in tension, so no bonded partner can
+    // leave the reach without its bond being broken and logged first.
     const double excess = gap + maxStretch / (2.0 * minRadius);
     const double contactFactor = 1.0 + 1.2 * excess + 1e-3;
     neighbor->register_contact_dist_factor(contactFactor);
-    const double reach = 1.0 + 0.9 * (neighbor->contactDistanceFactor - 1.0);
-    reachFactorSq = reach * reach;
     const double neededSkin = (neighbor->contactDistanceFactor - 1.0) * 2.0 * maxRadius;
     if (neighbor->skin < neededSkin) {
       char message[512];
@@ -319,16 +318,8 @@ class ParallelBondCohesion : public CohesionModelBase {
     const soilbond::BondGeometry geometry =
         soilbond::makeBondGeometry(params.bondRadiusMultiplier, kinematicsA.radius,
                                    kinematicsB.radius);
-    soilbond::BondLoads loads;
-    if (data.rsq > reachFactorSq * data.radsum * data.radsum) {
-      // Leaving the neighbour reach: break it here rather than lose it silently.
-      loads = soilbond::BondLoads();
-      loads.breakMode = soilbond::BreakMode::Tension;
-      loads.maxNormalStress = params.strength.bondNormalStrength;
-      soilbond::breakBond(state);
-    } else {
-      loads = soilbond::advanceBond(state, params, geometry, stepTime, kinematicsA, kinematicsB);
-    }
+    const soilbond::BondLoads loads =
+        soilbond::advanceBond(state, params, geometry, stepTime, kinematicsA, kinematicsB);
     state.toHistory(history);
 
     if (loads.breakMode != soilbond::BreakMode::None) {
@@ -382,8 +373,7 @@ class ParallelBondCohesion : public CohesionModelBase {
   std::vector<soilbond::BondParameters> parameters;  // per type pair
   FixParallelBondCreate *bondFix;
   bool creating;
-  double stepTime;       // dt of this pass (s); 0 in setup passes
-  double reachFactorSq;  // (reach / (r_i + r_j))^2 beyond which a bond breaks as tension
+  double stepTime;  // dt of this pass (s); 0 in setup passes
 };
 
 }  // namespace ContactModels
