@@ -162,19 +162,32 @@ void FixParallelBondCreate::recordBrokenBond(soilbond::BreakMode mode, int tagA,
 {
   localCounts[BROKEN] += 1.0;
   localCounts[BROKEN_TENSION + static_cast<int>(mode) - static_cast<int>(soilbond::BreakMode::Tension)] += 1.0;
-  BrokenBond record = {static_cast<double>(update->ntimestep), update->get_cur_time() + restartTimeOffset,
+  BrokenBond record = {static_cast<double>(update->ntimestep), currentTime(),
                        static_cast<double>(tagA), static_cast<double>(tagB),
                        {centre[0], centre[1], centre[2]}, static_cast<double>(mode),
                        maxNormalStress, maxShearStress};
   brokenBonds.push_back(record);
 }
 
+double FixParallelBondCreate::currentTime() const
+{
+  return update->get_cur_time() + restartTimeOffset;
+}
+
+// restartedCounts are non-zero on rank 0 only, so they enter the sum once and
+// every rank gets the same totals.
+void FixParallelBondCreate::globalCounts(double *totals) const
+{
+  double local[COUNT_SIZE];
+  for (int k = 0; k < COUNT_SIZE; k++) local[k] = localCounts[k] + restartedCounts[k];
+  MPI_Allreduce(local, totals, COUNT_SIZE, MPI_DOUBLE, MPI_SUM, world);
+  totals[INTACT] = totals[CREATED] - totals[BROKEN];
+}
+
 double FixParallelBondCreate::compute_vector(int n)
 {
   double totals[COUNT_SIZE];
-  MPI_Allreduce(localCounts, totals, COUNT_SIZE, MPI_DOUBLE, MPI_SUM, world);
-  for (int k = 0; k < COUNT_SIZE; k++) totals[k] += restartedCounts[k];
-  totals[INTACT] = totals[CREATED] - totals[BROKEN];
+  globalCounts(totals);
   return totals[n];
 }
 
@@ -221,14 +234,12 @@ void FixParallelBondCreate::writeBrokenBondLog()
 
 void FixParallelBondCreate::write_restart(FILE *fp)
 {
-  double totals[COUNT_SIZE];
-  MPI_Allreduce(localCounts, totals, COUNT_SIZE, MPI_DOUBLE, MPI_SUM, world);
-  if (comm->me != 0) return;
   double state[COUNT_SIZE + 2];
-  for (int k = 0; k < COUNT_SIZE; k++) state[k] = totals[k] + restartedCounts[k];
+  globalCounts(state);
+  if (comm->me != 0) return;
   state[COUNT_SIZE] = creationDone ? 1.0 : 0.0;
   // The file's step is update->ntimestep again when it is read back.
-  state[COUNT_SIZE + 1] = update->get_cur_time() + restartTimeOffset;
+  state[COUNT_SIZE + 1] = currentTime();
   const int size = static_cast<int>(sizeof(state));
   fwrite(&size, sizeof(int), 1, fp);
   fwrite(state, sizeof(state), 1, fp);

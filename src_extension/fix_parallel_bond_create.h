@@ -63,6 +63,8 @@ class FixParallelBondCreate : public Fix {
     double maxNormalStress, maxShearStress;
   };
   void writeBrokenBondLog();
+  double currentTime() const;                // simulated time (s), across restarts
+  void globalCounts(double *totals) const;  // COUNT_SIZE totals over all ranks
 
   double gapFraction;      // G: bond pairs whose surface gap < G (r_i + r_j)
   bool creationDone;       // bonds were created once; never again (kept in restarts)
