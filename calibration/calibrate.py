@@ -20,7 +20,6 @@ import json
 import math
 import os
 import platform
-import subprocess
 import sys
 import time
 
@@ -29,7 +28,9 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "examples"))
 import run_tillage  # noqa: E402  (the tillage driver, examples/run_tillage.py)
 
-PAPER_STIFFNESS = {"coarse": 6.0e3, "fine": 2.0e4}  # N/m, Mak et al. (2012)
+import plot_calibration  # noqa: E402
+
+PAPER_STIFFNESS = plot_calibration.PAPER_STIFFNESS
 
 
 class CalibrationError(RuntimeError):
@@ -49,9 +50,8 @@ class DraughtRuns:
         self.soil = soil
         self.options = options
         # The decks and the driver are part of the key: a changed deck is a new run.
-        decks = sorted(glob.glob(os.path.join(ROOT, "examples", "common", "*.in")) +
-                       [os.path.join(ROOT, "examples", soil + "_soil", "soil.in"),
-                        os.path.join(ROOT, "examples", "run_tillage.py")])
+        decks = sorted(glob.glob(os.path.join(run_tillage.COMMON_DIR, "*.in"))) + \
+            [run_tillage.soil_file(soil), run_tillage.__file__]
         self.settings = {"variables": dict(options.var), "reduced": options.reduced,
                          "ranks": options.ranks, "decks": run_tillage.file_digest(decks)}
         self.cache_dir = os.path.join(options.cache_dir, soil)
@@ -167,8 +167,7 @@ def write_outputs(summaries, options):
                                  "%.4f" % r["draught_std_N"], "%.4f" % summary["target"],
                                  "%.1f" % r["wall_time_s"], int(r["cached"])])
     plot = os.path.join(options.output_dir, "draught_vs_stiffness.png")
-    subprocess.run(["/usr/bin/python3", os.path.join(HERE, "plot_calibration.py"), runs_csv, plot],
-                   check=True)
+    plot_calibration.main(runs_csv, plot)
     return runs_csv, plot
 
 
