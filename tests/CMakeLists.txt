@@ -55,3 +55,4 @@ soil_deck_test(parallel_bond.bad_input check_bond_input.py)
 add_test(NAME install.runs_from_prefix
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh" "${PROJECT_BINARY_DIR}")
 include(calibration_tests.cmake)
+include(effects_tests.cmake)

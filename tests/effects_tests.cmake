@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Deck tests of the switchable effects: rolling resistance with both bond models.
+soil_deck_test(rolling.bonded_pair_parallel_bond check_rolling.py parallel_bond)
+soil_deck_test(rolling.bonded_pair_parallel_bond_soil check_rolling.py parallel_bond/soil)
