@@ -44,7 +44,9 @@ DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade")
 # Deck files a cached bin was built by: editing one invalidates the cache.
 BIN_DECK_FILES = ("soil_properties.in", "bin_inputs.in", "bin.in", "settle.in", "soil_model.in",
                   "bonding.in", "tillage.in")
-STRING_VARIABLES = {"bondStrengthRule": ("tension_cutoff", "cohesion", "mohr_coulomb")}
+STRING_VARIABLES = {"bondStrengthRule": ("tension_cutoff", "cohesion", "mohr_coulomb"),
+                    "bondBending": ("on", "off"), "bondTwisting": ("on", "off"),
+                    "rollingFriction": ("none", "cdt", "epsd", "epsd2", "epsd3")}
 
 # The reduced scene of the test suite: a small bin of large particles and a
 # shallower cut, about 4.5k particles.
