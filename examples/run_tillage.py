@@ -40,7 +40,7 @@ SOIL_INPUT_FILES = ("soil_properties.in",)
 BIN_INPUT_FILES = ("bin_inputs.in",)
 BLADE_INPUT_FILES = ("blade_inputs.in", "tillage.in")
 # Set by this driver, not by --var.
-DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade")
+DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade", "soilUee")
 # Deck files a cached bin was built by: editing one invalidates the cache.
 BIN_DECK_FILES = ("soil_properties.in", "bin_inputs.in", "bin.in", "settle.in", "soil_model.in",
                   "bonding.in", "tillage.in")
@@ -272,24 +272,66 @@ def cached_bin(soil, classes, variables, ranks, launcher, cache_dir, log_path, r
     return entry
 
 
-def uee_draughts(uee, classes, variables):
-    """Draught F (N) of the narrow (McKyes-Ali) and wide (2-D) UEE for the deck's
-    soil and tool; a model the inputs are outside of gives its message instead."""
+def uee_solutions(uee, classes, variables):
+    """soil-uee's CSV row ({column: text}) of the narrow (McKyes-Ali) and wide (2-D)
+    UEE for the deck's soil and tool; a model the inputs are outside of gives its
+    message instead."""
     def value(name):
         return effective_value(classes, variables, name)
     arguments = [uee, "--width", value("bladeWidth"), "--rake", value("bladeRakeAngle"),
                  "--depth", value("bladeDepth"), "--density", value("soilBulkDensity"),
                  "--cohesion", value("soilCohesion"), "--phi", value("soilFrictionAngle"),
                  "--delta", value("soilToolFrictionAngle"), "--speed", value("bladeSpeed"), "--csv"]
-    draughts = {}
+    solutions = {}
     for model in ("narrow", "wide"):
         proc = subprocess.run(arguments + ["--model", model], stdout=subprocess.PIPE,
                               stderr=subprocess.PIPE, encoding="utf-8")
         if proc.returncode == 0:
-            draughts[model] = float(next(csv.DictReader(proc.stdout.splitlines()))["F_N"])
+            solutions[model] = next(csv.DictReader(proc.stdout.splitlines()))
         else:
-            draughts[model] = proc.stderr.strip() or "soil-uee exit code %d" % proc.returncode
-    return draughts
+            solutions[model] = proc.stderr.strip() or "soil-uee exit code %d" % proc.returncode
+    return solutions
+
+
+def uee_column(solutions, column):
+    """{model: float(column)}, or soil-uee's message where the model gave none."""
+    return {model: row if isinstance(row, str) else float(row[column]) for model, row in solutions.items()}
+
+
+def uee_draughts(uee, classes, variables):
+    """Draught F (N) of the narrow and wide UEE, as uee_solutions()."""
+    return uee_column(uee_solutions(uee, classes, variables), "F_N")
+
+
+def soil_response(result, classes, variables, solutions, output_dir):
+    """Furrow, heave, throw and rupture distance of the cut (examples/soil_response.py)
+    from its start and end snapshots; adds their figures and files to result."""
+    try:
+        import soil_response as response
+    except ImportError as missing:
+        raise TillageError("the soil response needs numpy (%s): run with Debian's /usr/bin/python3" % missing)
+
+    def value(name):
+        return float(effective_value(classes, variables, name))
+    with open(os.path.join(result["bin_dir"], "bin_state.in")) as handle:
+        packing = float(re.search(r"^variable corePacking equal (\S+)$", handle.read(), re.M).group(1))
+    scene = response.Scene(
+        bin_length=value("binLength"), bin_width=value("binWidth"), soil_depth=value("binSoilDepth"),
+        diameter=value("particleDiameter"),
+        largest_diameter=value("particleDiameter") * (1 + value("particleSizeSpread")),
+        blade_width=value("bladeWidth"), blade_depth=value("bladeDepth"), rake_deg=value("bladeRakeAngle"),
+        thickness=value("bladeThickness"), clearance=value("bladeClearance"), blade_speed=value("bladeSpeed"),
+        edge_x=value("cutLength"), packing=packing)
+    betas = {model: None if isinstance(beta, str) else beta
+             for model, beta in uee_column(solutions, "beta_N_gamma_deg").items()}
+    try:
+        analysis = response.analyse(os.path.join(output_dir, "soil_positions.dump"), scene, betas["narrow"],
+                                    betas["wide"], output_dir, vtk=value("vtk") == 1)
+    except response.ResponseError as failure:
+        raise TillageError("soil response: %s" % failure)
+    result["soil_response"] = analysis["values"]
+    for name, path in analysis["files"].items():
+        result[name.replace(".", "_")] = path
 
 
 def read_series(path):
@@ -384,7 +426,7 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
     shutil.rmtree(os.path.join(output_dir, "vtk"), ignore_errors=True)
     if os.path.exists(os.path.join(output_dir, "result.json")):
         os.remove(os.path.join(output_dir, "result.json"))
-    deck_variables = dict(given, soilBlade=blade)
+    deck_variables = dict(given, soilBlade=blade, soilUee=uee)
 
     started = time.time()
     bin_dir = cached_bin(soil, classes, deck_variables, ranks, launcher, cache_dir,
@@ -408,6 +450,7 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
         raise TillageError("the cut ran but its summary lines are missing; log: %s"
                            % os.path.join(output_dir, "cut.log"))
     mean, std, vertical, samples, interval, window_start, window_end = found["steady"]
+    solutions = uee_solutions(uee, classes, given)
     result = {
         "soil": soil, "reduced": reduced, "variables": given, "ranks": ranks,
         "draught_mean_N": mean, "draught_std_N": std, "vertical_mean_N": vertical,
@@ -416,7 +459,7 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
         "particles": int(found["bin"][0]), "particle_density_kg_m3": found["bin"][1],
         "bulk_density_core_kg_m3": found["bin"][2], "bulk_density_bin_kg_m3": found["bin"][3],
         "particles_at_end": int(found["particles"][1]),
-        "uee_draught_N": uee_draughts(uee, classes, given), "bin_dir": bin_dir,
+        "uee_draught_N": uee_column(solutions, "F_N"), "bin_dir": bin_dir,
         "bin_wall_s": bin_seconds, "cut_wall_s": cut_seconds,
         "bin_loops": loop_statistics(bin_lines), "cut_loops": loop_statistics(lines),
         "series_csv": os.path.join(output_dir, "tillage.csv"),
@@ -426,6 +469,7 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
     if not math.isfinite(mean):
         raise TillageError("the steady draught is not finite (%s); log: %s" % (mean, os.path.join(output_dir, "cut.log")))
     plot_forces(read_series(result["series_csv"]), result, result["plot_png"])
+    soil_response(result, classes, given, solutions, output_dir)
     if float(effective_value(classes, given, "vtk")) == 1:
         write_broken_bond_vtk(result["broken_bonds_csv"], os.path.join(output_dir, "vtk", "broken_bonds.vtk"))
     with open(os.path.join(output_dir, "result.json"), "w") as handle:
@@ -444,6 +488,23 @@ def uee_line(model, name, draught, mean):
     return "UEE draught %-7s %8.1f N  (%s)  DEM/UEE %.2f" % (model, draught, name, mean / draught)
 
 
+def soil_response_lines(response):
+    """Summary lines of the furrow and the rupture distance (examples/soil_response.py)."""
+    def metres(value):
+        return "n/a" if value is None else "%.3f m" % value
+    return [
+        "furrow width        %.3f ± %.3f m, depth %.3f ± %.3f m (mean ± std over the stations)"
+        % (response["furrow_width_m"], response["furrow_width_std_m"], response["furrow_depth_m"],
+           response["furrow_depth_std_m"]),
+        "disturbed area      %.4f ± %.4f m^2 of cross-section moved > %.3g m; furrow area %.4f m^2"
+        % (response["disturbed_area_m2"], response["disturbed_area_std_m2"], response["moved_threshold_m"],
+           response["furrow_area_m2"]),
+        "rupture distance    DEM %.3f m ahead of the cutting edge; UEE D cot(beta*) narrow %s, wide %s"
+        % (response["rupture_distance_m"], metres(response["uee_rupture_distance_narrow_m"]),
+           metres(response["uee_rupture_distance_wide_m"])),
+    ]
+
+
 def summary(result):
     v = result["variables"]
     mean, uee = result["draught_mean_N"], result["uee_draught_N"]
@@ -457,6 +518,7 @@ def summary(result):
            result["vertical_mean_N"]),
         uee_line("narrow", "McKyes & Ali side crescents", uee["narrow"], mean),
         uee_line("wide", "2-D wedge", uee["wide"], mean),
+    ] + soil_response_lines(result["soil_response"]) + [
         "wall time: bin %s, cut %s; files: %s, %s" % (format_duration(result["bin_wall_s"]),
                                                      format_duration(result["cut_wall_s"]),
                                                      result["series_csv"], result["plot_png"]),
