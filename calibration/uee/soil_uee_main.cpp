@@ -56,6 +56,7 @@ struct Options {
   FailureAngleRule rule = FailureAngleRule::MinimumCuttingForce;
   bool csv = false;
   bool help = false;
+  std::string liggghtsInclude;  // empty: none written
 };
 
 class UsageError : public std::runtime_error {
@@ -67,7 +68,7 @@ void printHelp() {
   std::printf(
       "Usage: soil-uee --width W --rake ALPHA --depth D --density GAMMA --cohesion C --phi PHI --delta DELTA\n"
       "                --speed V [--adhesion CA] [--surcharge Q] [--model narrow|wide]\n"
-      "                [--beta-mode total|chart] [--csv]\n\n"
+      "                [--beta-mode total|chart] [--csv] [--liggghts-include FILE]\n\n"
       "Soil cutting force of a blade from the Universal Earthmoving Equation (McKyes 1985):\n"
       "  P = w (gamma g D^2 N_gamma + c D N_c + gamma v^2 D N_a + c_a D N_ca + q D N_q),  g = %.2f m/s^2\n"
       "  draught F = P sin(alpha + delta) + c_a D w cot(alpha)  (horizontal, against travel)\n"
@@ -86,6 +87,10 @@ void printHelp() {
       "                     (N_ca at N_c's beta); without adhesion a lower bound on P\n\n"
       "Output:\n"
       "  --csv              a header line and one data line instead of the report\n"
+      "  --liggghts-include FILE\n"
+      "                     also write FILE, a LIGGGHTS include defining ueeFailureAngle (beta*, deg) and\n"
+      "                     ueeFailureZoneReach = D (cot alpha + cot beta*) (m): the wedge's length at the\n"
+      "                     surface and the crescents' radius (needs --beta-mode total)\n"
       "  --help             this text\n\n"
       "Invalid input is reported on stderr with the option and its valid range; exit code %d.\n",
       kUsageErrorExit);
@@ -130,6 +135,11 @@ Options parseArguments(int argc, char** argv) {
       options.model = value == "narrow" ? ToolModel::Narrow : ToolModel::Wide;
       continue;
     }
+    if (flag == "--liggghts-include") {
+      if (value.empty()) throw UsageError("--liggghts-include: expected a file name");
+      options.liggghtsInclude = value;
+      continue;
+    }
     if (flag == "--beta-mode") {
       if (value != "total" && value != "chart")
         throw UsageError("--beta-mode: expected 'total' or 'chart', got '" + value + "'");
@@ -147,6 +157,8 @@ Options parseArguments(int argc, char** argv) {
     if (kNumericOptions[index].required && !given[index])
       throw UsageError(std::string("missing ") + kNumericOptions[index].flag + " (" +
                        kNumericOptions[index].quantity + " [" + kNumericOptions[index].unit + "])");
+  if (!options.liggghtsInclude.empty() && options.rule != FailureAngleRule::MinimumCuttingForce)
+    throw UsageError("--liggghts-include needs --beta-mode total: the failure zone has one failure plane");
   return options;
 }
 
@@ -210,6 +222,21 @@ void printReport(const Options& options, const soiluee::CuttingSolution& s) {
   std::printf("  vertical V        %12.4f N  (positive pulls the blade into the soil)\n", s.verticalForce);
 }
 
+// The reach of the failed soil for a deck, e.g. the active zone around the tool (examples/common/active_zone.in).
+void writeLiggghtsInclude(const Options& options, const soiluee::CuttingSolution& s) {
+  const CuttingProblem& p = options.problem;
+  const double beta = s.failureAngleDeg.weight;
+  const double reach = soiluee::crescentRadius(p.rakeAngleDeg * kPi / 180.0, beta * kPi / 180.0, p.workingDepth);
+  FILE* out = std::fopen(options.liggghtsInclude.c_str(), "w");
+  if (!out) throw UsageError("--liggghts-include: cannot write '" + options.liggghtsInclude + "'");
+  std::fprintf(out,
+               "# Written by soil-uee (%s blade): failure plane and reach of the failed soil at the surface\n"
+               "variable ueeFailureAngle equal %.10g      # beta*, from the horizontal (deg)\n"
+               "variable ueeFailureZoneReach equal %.10g  # D (cot alpha + cot beta*) (m)\n",
+               options.model == ToolModel::Narrow ? "narrow" : "wide", beta, reach);
+  if (std::fclose(out) != 0) throw UsageError("--liggghts-include: cannot write '" + options.liggghtsInclude + "'");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -221,6 +248,7 @@ int main(int argc, char** argv) {
     }
     const soiluee::CuttingSolution solution = soiluee::solveCutting(options.problem, options.model, options.rule);
     options.csv ? printCsv(options, solution) : printReport(options, solution);
+    if (!options.liggghtsInclude.empty()) writeLiggghtsInclude(options, solution);
     return 0;
   } catch (const UsageError& error) {
     std::fprintf(stderr, "soil-uee: %s\n", error.what());

@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+#include "fix_active_zone_mesh.h"
+
+#include <mpi.h>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_mesh_surface.h"
+#include "fix_parallel_bond_create.h"
+#include "group.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "tri_mesh.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+const char *const kUsage =
+    "usage: fix ID active-group active_zone/mesh mesh MESH-ID distance L frozen_group GROUP-ID";
+}
+
+FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
+  : Fix(lmp, narg, arg), activationDistance(-1.0), frozenBit(0), activatedBit(0), meshFix(NULL),
+    frozeOnce(false), activatedTotal(0.0)
+{
+  char message[512];
+  const char *frozenName = NULL;
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    if (iarg + 1 >= narg) {
+      snprintf(message, sizeof(message),
+               "Illegal fix active_zone/mesh command: keyword '%s' without value (%s)", arg[iarg],
+               kUsage);
+      error->all(FLERR, message);
+    }
+    if (strcmp(arg[iarg], "mesh") == 0) {
+      meshId = arg[iarg + 1];
+    } else if (strcmp(arg[iarg], "distance") == 0) {
+      char *end = NULL;
+      activationDistance = strtod(arg[iarg + 1], &end);
+      if (end == arg[iarg + 1] || *end != '\0' || !(activationDistance > 0.0)) {
+        snprintf(message, sizeof(message),
+                 "Illegal fix active_zone/mesh command: distance = %s is outside its valid range "
+                 "(a length L > 0 in m, from the particle centre to the tool's bounding box)",
+                 arg[iarg + 1]);
+        error->all(FLERR, message);
+      }
+    } else if (strcmp(arg[iarg], "frozen_group") == 0) {
+      frozenName = arg[iarg + 1];
+    } else {
+      snprintf(message, sizeof(message),
+               "Illegal fix active_zone/mesh command: unknown keyword '%s' (valid: mesh, distance, "
+               "frozen_group; %s)", arg[iarg], kUsage);
+      error->all(FLERR, message);
+    }
+  }
+  const char *missing = meshId.empty() ? "mesh" : activationDistance < 0.0 ? "distance"
+                        : !frozenName ? "frozen_group" : NULL;
+  if (missing) {
+    snprintf(message, sizeof(message),
+             "Illegal fix active_zone/mesh command: missing keyword '%s' (%s)", missing, kUsage);
+    error->all(FLERR, message);
+  }
+
+  const int frozenGroup = group->find(frozenName);
+  if (frozenGroup < 0 || frozenGroup == igroup || frozenGroup == 0) {
+    snprintf(message, sizeof(message),
+             "Illegal fix active_zone/mesh command: frozen_group '%s' must be an existing group "
+             "other than 'all' and the fix's own (create it empty with 'group %s initialize')",
+             frozenName, frozenName);
+    error->all(FLERR, message);
+  }
+  frozenBit = group->bitmask[frozenGroup];
+  // The atoms activated in the current step, for the bond fix to restore
+  // their dormant bonds: a group of its own so that its bit is free.
+  const std::string activatedName = std::string(id) + "_activated";
+  group->create(activatedName.c_str(), NULL);
+  activatedBit = group->bitmask[group->find(activatedName.c_str())];
+
+  findMesh();
+  force_reneighbor = 1;
+  next_reneighbor = -1;
+  vector_flag = 1;
+  size_vector = 2;
+  global_freq = 1;
+  extvector = 0;
+}
+
+int FixActiveZoneMesh::setmask()
+{
+  // PRE_EXCHANGE only for setup_pre_exchange: the zone is set before the
+  // first neighbour build of the run, so frozen pairs are never listed.
+  return PRE_EXCHANGE | POST_INTEGRATE;
+}
+
+FixMeshSurface *FixActiveZoneMesh::findMesh() const
+{
+  FixMeshSurface *mesh =
+      dynamic_cast<FixMeshSurface *>(modify->find_fix_id(meshId.c_str()));
+  if (!mesh) {
+    char message[512];
+    snprintf(message, sizeof(message),
+             "fix active_zone/mesh: mesh '%s' is not the ID of a fix mesh/surface (the tool)",
+             meshId.c_str());
+    error->all(FLERR, message);
+  }
+  return mesh;
+}
+
+void FixActiveZoneMesh::init()
+{
+  // Looked up every run: the mesh fix may have been replaced in between.
+  meshFix = findMesh();
+}
+
+void FixActiveZoneMesh::toolBounds(double *lo, double *hi) const
+{
+  // The mesh keeps its global box up to date on every move (all ranks agree).
+  meshFix->triMesh()->getGlobalBoundingBox().getBoxBounds(lo, hi);
+}
+
+bool FixActiveZoneMesh::withinReach(const double *lo, const double *hi, const double *x,
+                                    double distance) const
+{
+  double distanceSq = 0.0;
+  for (int d = 0; d < 3; d++) {
+    const double outside = x[d] < lo[d] ? lo[d] - x[d] : x[d] > hi[d] ? x[d] - hi[d] : 0.0;
+    distanceSq += outside * outside;
+  }
+  return distanceSq < distance * distance;
+}
+
+double FixActiveZoneMesh::globalCount(int bit) const
+{
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  double local = 0.0, total = 0.0;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & bit) local += 1.0;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+  return total;
+}
+
+void FixActiveZoneMesh::setup_pre_exchange()
+{
+  if (frozeOnce) return;
+  frozeOnce = true;
+  double lo[3], hi[3];
+  toolBounds(lo, hi);
+  int *mask = atom->mask;
+  double **x = atom->x;
+  double **v = atom->v;
+  double **omega = atom->omega;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit) || withinReach(lo, hi, x[i], activationDistance)) continue;
+    mask[i] = (mask[i] & ~groupbit) | frozenBit;
+    // A frozen particle is at rest: a velocity left from before would drag
+    // the tangential springs of its contacts with active neighbours.
+    for (int d = 0; d < 3; d++) v[i][d] = 0.0;
+    if (omega)
+      for (int d = 0; d < 3; d++) omega[i][d] = 0.0;
+  }
+  if (comm->me == 0) {
+    char message[256];
+    snprintf(message, sizeof(message),
+             "active zone: %.0f particles frozen beyond %g m of mesh %s, %.0f active\n",
+             globalCount(frozenBit), activationDistance, meshId.c_str(), globalCount(groupbit));
+    if (screen) fputs(message, screen);
+    if (logfile) fputs(message, logfile);
+  } else {
+    globalCount(frozenBit);
+    globalCount(groupbit);
+  }
+}
+
+void FixActiveZoneMesh::post_integrate()
+{
+  int *mask = atom->mask;
+  // Last step's activated atoms have had their bonds restored; ghosts too,
+  // so that no stale bit reaches the bond fix before the next borders.
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++) mask[i] &= ~activatedBit;
+
+  // Frozen particles have not moved, so every rank decides alike for them.
+  double lo[3], hi[3];
+  toolBounds(lo, hi);
+  double **x = atom->x;
+  const int nlocal = atom->nlocal;
+  int reached = 0, anyReached = 0;
+  for (int i = 0; i < nlocal && !reached; i++)
+    reached = (mask[i] & frozenBit) && withinReach(lo, hi, x[i], activationDistance);
+  MPI_Allreduce(&reached, &anyReached, 1, MPI_INT, MPI_MAX, world);
+  if (!anyReached) return;
+  // Once the tool reaches one, all frozen particles within a further skin
+  // wake together: the lists are rebuilt about once per skin of tool travel,
+  // not in every step.
+  const double batchDistance = activationDistance + neighbor->skin;
+  double local = 0.0, activated = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & frozenBit) || !withinReach(lo, hi, x[i], batchDistance)) continue;
+    mask[i] = (mask[i] & ~frozenBit) | groupbit | activatedBit;
+    local += 1.0;
+  }
+  MPI_Allreduce(&local, &activated, 1, MPI_DOUBLE, MPI_SUM, world);
+  activatedTotal += activated;
+  // Rebuilt in this step (decide() follows post_integrate): the new pairs
+  // are computed at once, and borders carry the new masks to the ghosts.
+  next_reneighbor = update->ntimestep;
+  FixParallelBondCreate *bonds =
+      static_cast<FixParallelBondCreate *>(modify->find_fix_style("parallel_bond/create", 0));
+  if (bonds) bonds->restoreDormantBonds(activatedBit);
+}
+
+double FixActiveZoneMesh::compute_vector(int n)
+{
+  return n == 0 ? globalCount(frozenBit) : activatedTotal;
+}

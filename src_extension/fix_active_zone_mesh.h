@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+// fix active_zone/mesh: keeps the particles far from a tool frozen (not
+// integrated, their mutual pairs not computed) and activates them, once and
+// for good, when the tool's bounding box comes within a distance L of them.
+
+#ifdef FIX_CLASS
+
+FixStyle(active_zone/mesh,FixActiveZoneMesh)
+
+#else
+
+#ifndef SOIL_FIX_ACTIVE_ZONE_MESH_H
+#define SOIL_FIX_ACTIVE_ZONE_MESH_H
+
+#include <string>
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+// The fix's group is the active group (the one the integrator, gravity and
+// damping act on); frozen particles leave it for frozen_group and come back.
+class FixActiveZoneMesh : public Fix {
+ public:
+  FixActiveZoneMesh(class LAMMPS *, int, char **);
+  int setmask();
+  void init();
+  void setup_pre_exchange();
+  void post_integrate();
+  double compute_vector(int);
+
+ private:
+  class FixMeshSurface *findMesh() const;
+  void toolBounds(double *lo, double *hi) const;
+  bool withinReach(const double *lo, const double *hi, const double *x, double distance) const;
+  double globalCount(int bit) const;
+
+  std::string meshId;
+  double activationDistance;  // L (m), from the particle centre to the tool's box
+  int frozenBit;              // mask bit of frozen_group
+  int activatedBit;           // mask bit of the atoms activated in the current step
+  class FixMeshSurface *meshFix;
+  bool frozeOnce;             // the zone is set once, in the first run; later runs only activate
+  double activatedTotal;      // particles activated so far (all ranks)
+};
+
+}
+
+#endif
+#endif
