@@ -190,11 +190,11 @@ def heave_map(snap, scene):
 
 def rupture_distance(x_edges, y_edges, change, edge_x, half_width, threshold):
     """Distance (m) from the cutting edge to the rupture front: the front edge of
-    the run of x cells, from the first cell ahead of the edge on, whose surface,
+    the run of x cells, from the cell holding the edge on, whose surface,
     averaged over the blade's width, rose by more than threshold."""
     y_centres = 0.5 * (y_edges[1:] + y_edges[:-1])
     band = change[:, np.abs(y_centres) <= half_width].mean(axis=1)
-    k = np.searchsorted(x_edges, edge_x, side="right")  # first cell starting ahead of the edge
+    k = np.searchsorted(x_edges, edge_x, side="right") - 1  # the cell holding the edge
     front = edge_x
     while k < len(band) and band[k] > threshold:
         front = x_edges[k + 1]
@@ -359,14 +359,14 @@ def plot_heave_map(path, scene, x_edges, y_edges, change, rupture_m, station_x):
 
 
 def plot_layers(path, scene, snap):
-    """Side section through the blade's centre plane (|y| at the end below half
+    """Side section through the blade's centre plane (|y| at the end up to half
     the largest diameter), particles coloured by their initial depth layer."""
     from matplotlib.collections import EllipseCollection
     plt = pyplot()
     thickness = scene.blade_depth / LAYERS_PER_DEPTH
     layer = np.floor((scene.soil_depth - snap.start[:, 2]) / thickness).astype(int)
     half_thickness = 0.5 * scene.largest_diameter
-    section = np.abs(snap.end[:, 1]) < half_thickness
+    section = np.abs(snap.end[:, 1]) <= half_thickness
     figure, axes = plt.subplots(figsize=(10, 10 * (scene.soil_depth + 0.15) / scene.bin_length + 1))
     diameters = 2.0 * snap.radius[section]
     colours = plt.get_cmap("tab10")(np.clip(layer[section], 0, 9) % 10)
@@ -378,11 +378,11 @@ def plot_layers(path, scene, snap):
     axes.fill(outline[:, 0], outline[:, 1], color="dimgray", label="blade at the end")
     axes.axhline(scene.soil_depth, color="black", linewidth=0.6, linestyle="--", label="original surface")
     axes.set_xlim(min(0.0, outline[:, 0].min()), scene.bin_length)
-    axes.set_ylim(0.0, float(snap.end[section, 2].max()) + scene.diameter)
+    axes.set_ylim(0.0, float(snap.end[section, 2].max(initial=scene.soil_depth)) + scene.diameter)
     axes.set_aspect("equal")
     axes.set_xlabel("x along travel (m)")
     axes.set_ylabel("z (m)")
-    axes.set_title("centre plane |y| < %.3f m at the end of the cut: colours are initial layers of %.3g m "
+    axes.set_title("centre plane |y| <= %.3f m at the end of the cut: colours are initial layers of %.3g m "
                    "from the surface down" % (half_thickness, thickness), fontsize=9)
     axes.legend(fontsize=8, loc="upper right")
     figure.tight_layout()

@@ -6,6 +6,13 @@
   - the steady draught is finite and positive;
   - every bond breaks within BREAK_REACH_DEPTHS working depths of the volume
     the blade swept;
+  - its soil response: the furrow (mean over the stations) at least as wide
+    as the blade and between half the working depth and D + 2 largest
+    particles deep (the surface is read from particle tops); the disturbed cross-section positive,
+    above half the blade's section w D (the soil in its path is lifted over
+    it) and below the bin's W H; the rupture distance positive, finite and
+    within BREAK_REACH_DEPTHS working depths; the CSVs and PNGs written, the
+    summary lines printed;
   - a second case that changes only the blade speed reuses the cached bin.
 Bad input (a negative working depth, an unknown variable) fails with a
 message naming the variable, through the driver and through the deck itself.
@@ -31,6 +38,9 @@ import run_tillage  # noqa: E402  (its tables; the runs go through the command l
 # (UEE crescent radius D(cot alpha + cot beta)); twice that is the stated limit.
 BREAK_REACH_DEPTHS = 2.0
 RANKS = 2
+REDUCED = dict(run_tillage.REDUCED_VARIABLES)
+DEPTH, WIDTH = float(REDUCED["bladeDepth"]), 0.1  # D of the reduced scene, the deck's default w (m)
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
 def driver(output_dir, cache_dir, *extra, ranks=RANKS):
@@ -44,17 +54,54 @@ def driver(output_dir, cache_dir, *extra, ranks=RANKS):
 
 
 def run_case(output_dir, cache_dir, *extra):
+    """The case's result.json and its screen text."""
     code, text = driver(output_dir, cache_dir, *extra)
     print(text[-1500:])
     if code != 0:
         raise decktest.DeckFailure("run_tillage.py %s failed (exit %d):\n%s" % (" ".join(extra), code, text[-3000:]))
     with open(os.path.join(output_dir, "result.json")) as handle:
-        return json.load(handle)
+        return json.load(handle), text
 
 
 def swept_distance(point, box):
     """Distance of a point from an axis-aligned box ((lo, hi) per axis)."""
     return math.sqrt(sum(max(lo - p, 0.0, p - hi) ** 2 for p, (lo, hi) in zip(point, box)))
+
+
+def starts_with(path, signature):
+    with open(path, "rb") as handle:
+        return handle.read(len(signature)) == signature
+
+
+def check_soil_response(result, screen):
+    depth, width = DEPTH, WIDTH
+    largest = float(REDUCED["particleDiameter"]) * 1.2  # particleSizeSpread 0.2
+    section = float(REDUCED["binWidth"]) * float(REDUCED["binSoilDepth"])
+    tables = ("furrow_csv", "furrow_profile_csv", "disturbance_csv")
+    pictures = ("furrow_section_png", "heave_map_png", "soil_layers_png")
+    decktest.require(all(os.path.getsize(result[name]) > 0 for name in tables) and
+                     all(starts_with(result[name], PNG_SIGNATURE) for name in pictures),
+                     "soil response files written: %s"
+                     % ", ".join(os.path.basename(result[name]) for name in tables + pictures))
+    stations = [row for row in decktest.read_csv(result["furrow_csv"]) if row["station"] not in ("mean", "std")]
+    widths = [float(row["furrow_width_m"]) for row in stations]
+    depths = [float(row["furrow_depth_m"]) for row in stations]
+    response = result["soil_response"]
+    decktest.require(stations and response["furrow_width_m"] >= width and
+                     0.5 * depth <= response["furrow_depth_m"] <= depth + 2 * largest,
+                     "furrow %.3f m wide (blade %.2f m), %.3f m deep (D %.2f m), mean of %d stations: "
+                     "widths %s m, depths %s m" % (response["furrow_width_m"], width, response["furrow_depth_m"],
+                                                   depth, len(stations), widths, depths))
+    area, rupture = response["disturbed_area_m2"], response["rupture_distance_m"]
+    decktest.require(0.5 * width * depth <= area <= section,
+                     "disturbed cross-section %.4f m^2, within [w D / 2 = %.4f, W H = %.4f] m^2"
+                     % (area, 0.5 * width * depth, section))
+    decktest.require(math.isfinite(rupture) and 0 < rupture <= BREAK_REACH_DEPTHS * depth,
+                     "rupture distance %.3f m ahead of the edge, in (0, %g D] (UEE narrow %.3f m, wide %.3f m)"
+                     % (rupture, BREAK_REACH_DEPTHS, response["uee_rupture_distance_narrow_m"],
+                        response["uee_rupture_distance_wide_m"]))
+    decktest.require(all(line in screen for line in ("furrow width", "disturbed area", "rupture distance    DEM")),
+                     "the summary prints furrow width, disturbed area and rupture distance (DEM and UEE)")
 
 
 def check_bad_input(workdir):
@@ -78,7 +125,7 @@ def test():
     workdir = tempfile.mkdtemp(prefix="soil-tillage-reduced-")
     check_bad_input(workdir)
     cache = os.path.join(workdir, "bins")
-    result = run_case(os.path.join(workdir, "case"), cache)
+    result, screen = run_case(os.path.join(workdir, "case"), cache)
     series = run_tillage.read_series(result["series_csv"])
 
     decktest.require(result["particles_at_end"] == result["particles"] and
@@ -97,8 +144,7 @@ def test():
                      "the force rises after engagement: %.1f N over the first 0.05 m, %.1f N steady"
                      % (sum(entry) / len(entry), mean))
 
-    v = dict(run_tillage.REDUCED_VARIABLES)
-    depth, width = float(v["bladeDepth"]), 0.1
+    v, depth, width = REDUCED, DEPTH, WIDTH
     surface, reach = float(v["binSoilDepth"]), BREAK_REACH_DEPTHS * depth
     # The blade's path: from behind the bin (its whole length leans back) to
     # the end of the cut, its width, from the tip depth to the face top.
@@ -112,7 +158,9 @@ def test():
                      "99th percentile %.3f m" % (len(breaks), reach, BREAK_REACH_DEPTHS, distances[-1],
                                                  distances[int(0.99 * (len(distances) - 1))]))
 
-    faster = run_case(os.path.join(workdir, "faster"), cache, "--var", "bladeSpeed", "1.5")
+    check_soil_response(result, screen)
+
+    faster, _ = run_case(os.path.join(workdir, "faster"), cache, "--var", "bladeSpeed", "1.5")
     bins = [name for name in os.listdir(cache) if os.path.isdir(os.path.join(cache, name))]
     decktest.require(faster["bin_dir"] == result["bin_dir"] and len(bins) == 1,
                      "a blade-only change (bladeSpeed 1.5 m/s) reuses the cached bin %s" % result["bin_dir"])

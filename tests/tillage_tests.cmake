@@ -1,5 +1,9 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-# Deck test of the soil-bin tillage scene (examples/run_tillage.py --reduced).
+# Deck test of the soil-bin tillage scene (examples/run_tillage.py --reduced),
+# with its soil response (furrow, disturbed area, rupture distance, pictures).
 # Needs SOIL_BLADE and SOIL_UEE (paths of soil-blade and soil-uee) in the
 # deck-test environment besides SOIL_LAUNCHER.
 soil_deck_test(tillage.reduced_scene check_tillage_reduced.py)
+# The soil response's geometry on synthetic particle sets with exact answers
+# (plain Python with numpy and VTK, no LIGGGHTS run).
+soil_deck_test(tillage.soil_response_geometry check_soil_response.py)

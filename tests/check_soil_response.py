@@ -1,0 +1,169 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""Geometry of examples/soil_response.py on synthetic particle sets with known
+answers (no LIGGGHTS): a simple cubic bed of spheres of diameter d = 0.01 m,
+0.3 x 0.2 x 0.1 m, whose cells line up with the lattice, so the answers are
+exact to rounding:
+  - a rectangular trench 6 d wide and 4 d deep carved behind the blade, its
+    soil stacked 4 d high on ridges 5 d to each side: furrow width, depth and
+    area, ridge heights, disturbed area (equal to the trench's), moved volume
+    (the trench's), throws (lateral 5 d, heave 4 d, forward 0);
+  - a bed whose surface rises 2 d over three cells ahead of the final cutting
+    edge, and one stray particle beyond a gap: the rupture distance ends at the
+    raised run, not at the stray particle;
+  - the dump reader matches the snapshots by id whatever their order; analyse()
+    writes every CSV, PNG and the displacement VTU, which VTK reads back;
+  - the UEE's outcrop D cot beta and, for a vertical blade, the crescent
+    width w + 2 D cot beta (rho' = 90 deg)."""
+import csv
+import math
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+import decktest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "examples"))
+import soil_response  # noqa: E402
+
+D = 0.01             # particle diameter (m)
+NX, NY, NZ = 30, 20, 10
+SCENE = soil_response.Scene(bin_length=NX * D, bin_width=NY * D, soil_depth=NZ * D, diameter=D,
+                            largest_diameter=D, blade_width=4 * D, blade_depth=4 * D, rake_deg=90.0,
+                            thickness=D, clearance=0.0, blade_speed=1.0, edge_x=0.255, packing=math.pi / 6)
+TRENCH_COLUMNS = range(7, 13)   # y cells of the trench: y in [-0.03, 0.03)
+TRENCH_LAYERS = range(6, 10)    # the top four layers
+RIDGE_SHIFT = 5                 # trench columns move 5 d outwards...
+RIDGE_LIFT = 4                  # ...and 4 d up, onto the bed beside it
+
+
+def lattice():
+    """Centres (i, j, k) -> position of the simple cubic bed; the bed's top is z = NZ d."""
+    i, j, k = np.meshgrid(np.arange(NX), np.arange(NY), np.arange(NZ), indexing="ij")
+    cells = np.column_stack([i.ravel(), j.ravel(), k.ravel()])
+    return cells, (cells + 0.5) * D - np.array([0.0, 0.5 * NY * D, 0.0])
+
+
+def snapshots(end):
+    count = len(end)
+    _, start = lattice()
+    return soil_response.Snapshots(np.arange(1, count + 1), start, end, np.zeros((count, 3)),
+                                   np.full(count, 0.5 * D))
+
+
+def trench_bed():
+    """The lattice after carving the trench behind the blade's rearmost point."""
+    cells, end = lattice()
+    end = end.copy()
+    behind = cells[:, 0] * D + 0.5 * D < SCENE.edge_x - SCENE.thickness
+    trench = behind & np.isin(cells[:, 1], TRENCH_COLUMNS) & np.isin(cells[:, 2], TRENCH_LAYERS)
+    side = np.where(cells[:, 1] < 10, -1.0, 1.0)
+    end[trench, 1] += side[trench] * RIDGE_SHIFT * D
+    end[trench, 2] += RIDGE_LIFT * D
+    return snapshots(end), int(trench.sum())
+
+
+def check_trench():
+    snap, moved = trench_bed()
+    rows, _, before, after = soil_response.furrow_stations(snap, SCENE)
+    decktest.require(len(rows) == soil_response.STATIONS and np.allclose(before, NZ * D),
+                     "%d stations, the bed's surface before the cut flat at %.3f m" % (len(rows), NZ * D))
+    expected = {"furrow_width_m": 6 * D, "furrow_depth_m": 4 * D, "furrow_area_m2": 24 * D * D,
+                "ridge_left_m": RIDGE_LIFT * D, "ridge_right_m": RIDGE_LIFT * D, "disturbed_area_m2": 24 * D * D}
+    for name, value in expected.items():
+        measured = [row[name] for row in rows]
+        decktest.require(np.allclose(measured, value, rtol=1e-9, atol=1e-12),
+                         "trench %s %.6g at every station (measured %s)" % (name, value, measured))
+    stats = soil_response.throw_statistics(snap, SCENE)
+    trench_volume = 6 * D * 4 * D * (SCENE.edge_x - SCENE.thickness - 0.5 * D)  # whole columns behind 0.24 m
+    decktest.require(stats["moved_particles"] == moved and
+                     math.isclose(stats["moved_soil_volume_m3"], trench_volume, rel_tol=1e-9),
+                     "moved soil volume %.4g m^3 = the trench's %.4g m^3 (%d particles)"
+                     % (stats["moved_soil_volume_m3"], trench_volume, moved))
+    throws = {"lateral_throw_mean_m": RIDGE_SHIFT * D, "lateral_throw_max_m": RIDGE_SHIFT * D,
+              "heave_mean_m": RIDGE_LIFT * D, "heave_max_m": RIDGE_LIFT * D,
+              "forward_throw_mean_m": 0.0, "forward_throw_max_m": 0.0}
+    decktest.require(all(math.isclose(stats[name], value, abs_tol=1e-12) for name, value in throws.items()),
+                     "throws of the moved soil: lateral 5 d, heave 4 d, forward 0 (%s)"
+                     % {name: round(stats[name], 6) for name in throws})
+
+
+def check_rupture():
+    cells, end = lattice()
+    end = end.copy()
+    top = cells[:, 2] == NZ - 1
+    wedge = top & np.isin(cells[:, 0], (25, 26, 27)) & np.isin(cells[:, 1], range(8, 12))
+    stray = top & (cells[:, 0] == 29) & (cells[:, 1] == 10)
+    end[wedge | stray, 2] += 2 * D
+    x_edges, y_edges, change = soil_response.heave_map(snapshots(end), SCENE)
+    distance = soil_response.rupture_distance(x_edges, y_edges, change, SCENE.edge_x, 0.5 * SCENE.blade_width,
+                                              soil_response.SURFACE_DIAMETERS * D)
+    decktest.require(math.isclose(distance, 0.28 - SCENE.edge_x, abs_tol=1e-12) and
+                     math.isclose(change.max(), 2 * D, rel_tol=1e-9),
+                     "rupture distance %.4f m: the raised run x < 0.28 m ahead of the edge at %.3f m, "
+                     "not the stray particle beyond the gap" % (distance, SCENE.edge_x))
+
+
+def write_dump(path, snap):
+    """A LIGGGHTS dump custom file of two snapshots; the end's rows reversed."""
+    with open(path, "w") as out:
+        for step, positions, order in ((0, snap.start, slice(None)), (100, snap.end, slice(None, None, -1))):
+            out.write("ITEM: TIMESTEP\n%d\nITEM: NUMBER OF ATOMS\n%d\n" % (step, len(snap.ids)))
+            out.write("ITEM: BOX BOUNDS ff ff ff\n0 1\n-1 1\n0 1\nITEM: ATOMS id x y z vx vy vz radius\n")
+            for k in np.arange(len(snap.ids))[order]:
+                out.write("%d %.9g %.9g %.9g 0 0 0 %.9g\n" % ((snap.ids[k],) + tuple(positions[k]) +
+                                                              (snap.radius[k],)))
+
+
+def check_files():
+    import vtk
+    snap, _ = trench_bed()
+    workdir = tempfile.mkdtemp(prefix="soil-response-")
+    write_dump(os.path.join(workdir, "soil_positions.dump"), snap)
+    matched = soil_response.match_snapshots(os.path.join(workdir, "soil_positions.dump"))
+    decktest.require(np.array_equal(matched.ids, snap.ids) and np.allclose(matched.end, snap.end),
+                     "the dump's snapshots are matched by id (end snapshot written in reverse order)")
+    analysis = soil_response.analyse(os.path.join(workdir, "soil_positions.dump"), SCENE, 45.0, 30.0,
+                                     workdir, vtk=True)
+    files = analysis["files"]
+    decktest.require(all(os.path.getsize(path) > 0 for path in files.values()) and len(files) == 7,
+                     "analyse() wrote %s" % ", ".join(sorted(files)))
+    with open(files["furrow.csv"]) as handle:
+        mean = [row for row in csv.DictReader(handle) if row["station"] == "mean"][0]
+    decktest.require(math.isclose(float(mean["furrow_width_m"]), 6 * D, rel_tol=1e-5) and
+                     math.isclose(analysis["values"]["furrow_width_m"], 6 * D, rel_tol=1e-9),
+                     "furrow.csv's mean row and the returned mean width: %s m" % mean["furrow_width_m"])
+    reader = vtk.vtkXMLUnstructuredGridReader()
+    reader.SetFileName(files["displacement.vtu"])
+    reader.Update()
+    grid = reader.GetOutput()
+    displacement = grid.GetPointData().GetArray("displacement_m")
+    decktest.require(grid.GetNumberOfPoints() == len(snap.ids) and grid.GetNumberOfCells() == len(snap.ids) and
+                     np.allclose([displacement.GetTuple3(k) for k in range(len(snap.ids))],
+                                 snap.displacement(), atol=1e-8),
+                     "VTK reads displacement.vtu back: %d points, the displacements as written"
+                     % grid.GetNumberOfPoints())
+    decktest.cleanup(workdir)
+
+
+def check_uee():
+    uee = soil_response.uee_rupture(SCENE, 45.0, 30.0)
+    depth, width = SCENE.blade_depth, SCENE.blade_width
+    decktest.require(math.isclose(uee["uee_rupture_distance_narrow_m"], depth, rel_tol=1e-12) and
+                     math.isclose(uee["uee_rupture_distance_wide_m"], depth * math.sqrt(3), rel_tol=1e-12) and
+                     math.isclose(uee["uee_failure_width_narrow_m"], width + 2 * depth, rel_tol=1e-12),
+                     "UEE, vertical blade: D cot 45 = D, D cot 30 = D sqrt 3, crescent width w + 2 D cot 45")
+    decktest.require(soil_response.uee_rupture(SCENE, None, 30.0)["uee_rupture_distance_narrow_m"] is None,
+                     "no UEE rupture distance where soil-uee gave no beta*")
+
+
+def test():
+    check_trench()
+    check_rupture()
+    check_files()
+    check_uee()
+
+
+if __name__ == "__main__":
+    decktest.main(test)
