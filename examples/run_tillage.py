@@ -321,12 +321,13 @@ def soil_response(result, classes, variables, solutions, output_dir):
         largest_diameter=value("particleDiameter") * (1 + value("particleSizeSpread")),
         blade_width=value("bladeWidth"), blade_depth=value("bladeDepth"), rake_deg=value("bladeRakeAngle"),
         thickness=value("bladeThickness"), clearance=value("bladeClearance"), blade_speed=value("bladeSpeed"),
-        edge_x=value("cutLength"), packing=packing)
+        edge_x=value("cutLength"), packing=packing, start_edge_x=-value("bladeStartGap"),
+        steady_start_x=value("steadyStartDistance"))
     betas = {model: None if isinstance(beta, str) else beta
              for model, beta in uee_column(solutions, "beta_N_gamma_deg").items()}
     try:
-        analysis = response.analyse(os.path.join(output_dir, "soil_positions.dump"), scene, betas["narrow"],
-                                    betas["wide"], output_dir, vtk=value("vtk") == 1)
+        analysis = response.analyse(os.path.join(output_dir, "soil_positions.dump"), result["broken_bonds_csv"],
+                                    result["output_interval_s"], scene, betas, output_dir, vtk=value("vtk") == 1)
     except response.ResponseError as failure:
         raise TillageError("soil response: %s" % failure)
     result["soil_response"] = analysis["values"]
@@ -499,9 +500,10 @@ def soil_response_lines(response):
         "disturbed area      %.4f ± %.4f m^2 of cross-section moved > %.3g m; furrow area %.4f m^2"
         % (response["disturbed_area_m2"], response["disturbed_area_std_m2"], response["moved_threshold_m"],
            response["furrow_area_m2"]),
-        "rupture distance    DEM %.3f m ahead of the cutting edge; UEE D cot(beta*) narrow %s, wide %s"
-        % (response["rupture_distance_m"], metres(response["uee_rupture_distance_narrow_m"]),
-           metres(response["uee_rupture_distance_wide_m"])),
+        "rupture distance    DEM %.3f m ahead of the edge (surface rise at the end), %.3f ± %.3f m (bond "
+        "breaks, steady window); UEE D cot(beta*) narrow %s, wide %s"
+        % (response["rupture_distance_m"], response["bond_failure_front_m"], response["bond_failure_front_std_m"],
+           metres(response["uee_rupture_distance_narrow_m"]), metres(response["uee_rupture_distance_wide_m"])),
     ]
 
 

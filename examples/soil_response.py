@@ -44,6 +44,8 @@ class Scene:
     blade_speed: float
     edge_x: float
     packing: float
+    start_edge_x: float = 0.0     # cutting edge at the start of the cut
+    steady_start_x: float = 0.0   # edge position where the steady window starts
 
 
 @dataclass
@@ -202,6 +204,30 @@ def rupture_distance(x_edges, y_edges, change, edge_x, half_width, threshold):
     return front - edge_x
 
 
+def bond_failure_front(broken_csv, scene, interval_s):
+    """Mean and std over the steady window's intervals of interval_s of the
+    farthest bond break ahead of the cutting edge, among the breaks above half
+    the working depth within the blade's width: the failure surface's outcrop
+    ahead of the blade while it travels (m); (nan, nan) without such breaks."""
+    with open(broken_csv) as handle:
+        rows = list(csv.DictReader(handle))
+    if len(rows) < 2:
+        return float("nan"), float("nan")
+    step, seconds, x, y, z = (np.array([float(row[name]) for row in rows])
+                              for name in ("step", "time_s", "x_m", "y_m", "z_m"))
+    # The fix's clock runs since the bin's settling; its rate gives the time step.
+    dt = (seconds[-1] - seconds[0]) / (step[-1] - step[0])
+    edge = scene.start_edge_x + scene.blade_speed * step * dt
+    near = ((edge >= scene.steady_start_x) & (np.abs(y) <= 0.5 * scene.blade_width) &
+            (z >= scene.soil_depth - 0.5 * scene.blade_depth))
+    if not near.any():
+        return float("nan"), float("nan")
+    interval = np.floor(step[near] * dt / interval_s).astype(int)
+    lead = x[near] - edge[near]
+    fronts = np.array([lead[interval == k].max() for k in np.unique(interval)])
+    return float(fronts.mean()), float(fronts.std(ddof=1)) if len(fronts) > 1 else 0.0
+
+
 def throw_statistics(snap, scene):
     """Volumes moved and in motion, and the throw of the moved particles (m)."""
     displacement = snap.displacement()
@@ -272,7 +298,8 @@ DISTURBANCE_UNITS = (
     ("moved_soil_volume_m3", "m^3"), ("swept_soil_volume_m3", "m^3"), ("moving_soil_volume_m3", "m^3"),
     ("forward_throw_mean_m", "m"), ("forward_throw_max_m", "m"), ("lateral_throw_mean_m", "m"),
     ("lateral_throw_max_m", "m"), ("heave_mean_m", "m"), ("heave_max_m", "m"),
-    ("surface_heave_max_m", "m"), ("rupture_distance_m", "m"), ("uee_rupture_distance_narrow_m", "m"),
+    ("surface_heave_max_m", "m"), ("rupture_distance_m", "m"), ("bond_failure_front_m", "m"),
+    ("bond_failure_front_std_m", "m"), ("uee_rupture_distance_narrow_m", "m"),
     ("uee_rupture_distance_wide_m", "m"), ("uee_failure_width_narrow_m", "m"))
 
 
@@ -418,9 +445,10 @@ def write_displacement_vtu(path, snap, scene):
         out.write("</Piece>\n</UnstructuredGrid>\n</VTKFile>\n")
 
 
-def analyse(dump_path, scene, beta_narrow_deg, beta_wide_deg, output_dir, vtk=False):
+def analyse(dump_path, broken_csv, interval_s, scene, betas, output_dir, vtk=False):
     """Writes furrow.csv, furrow_profile.csv, disturbance.csv and the three PNGs
-    (and vtk/displacement.vtu with vtk) into output_dir; returns the figures and paths."""
+    (and vtk/displacement.vtu with vtk) into output_dir; returns the figures and
+    paths. betas: the UEE's beta* (deg) {"narrow": , "wide": }, None where none."""
     snap = match_snapshots(dump_path)
     rows, y_centres, before, after = furrow_stations(snap, scene)
     x_edges, y_edges, change = heave_map(snap, scene)
@@ -429,7 +457,9 @@ def analyse(dump_path, scene, beta_narrow_deg, beta_wide_deg, output_dir, vtk=Fa
     values["surface_heave_max_m"] = float(change.max())
     values["rupture_distance_m"] = rupture_distance(x_edges, y_edges, change, scene.edge_x,
                                                     0.5 * scene.blade_width, SURFACE_DIAMETERS * scene.diameter)
-    values.update(uee_rupture(scene, beta_narrow_deg, beta_wide_deg))
+    values["bond_failure_front_m"], values["bond_failure_front_std_m"] = bond_failure_front(
+        broken_csv, scene, interval_s)
+    values.update(uee_rupture(scene, betas["narrow"], betas["wide"]))
     files = {name: os.path.join(output_dir, name) for name in
              ("furrow.csv", "furrow_profile.csv", "disturbance.csv", "furrow_section.png",
               "heave_map.png", "soil_layers.png")}

@@ -31,7 +31,8 @@ D = 0.01             # particle diameter (m)
 NX, NY, NZ = 30, 20, 10
 SCENE = soil_response.Scene(bin_length=NX * D, bin_width=NY * D, soil_depth=NZ * D, diameter=D,
                             largest_diameter=D, blade_width=4 * D, blade_depth=4 * D, rake_deg=90.0,
-                            thickness=D, clearance=0.0, blade_speed=1.0, edge_x=0.255, packing=math.pi / 6)
+                            thickness=D, clearance=0.0, blade_speed=1.0, edge_x=0.255, packing=math.pi / 6,
+                            start_edge_x=0.0, steady_start_x=0.003)
 TRENCH_COLUMNS = range(7, 13)   # y cells of the trench: y in [-0.03, 0.03)
 TRENCH_LAYERS = range(6, 10)    # the top four layers
 RIDGE_SHIFT = 5                 # trench columns move 5 d outwards...
@@ -116,6 +117,41 @@ def write_dump(path, snap):
                                                               (snap.radius[k],)))
 
 
+BREAK_DT = 1e-3       # time step of the synthetic breaks (s)
+FRONT_LEADS = (0.02, 0.03, 0.02, 0.03)  # farthest counted break ahead of the edge per 0.01 s interval (m)
+
+
+def write_breaks(workdir):
+    """broken.csv of a blade at 1 m/s from x = 0: per 0.01 s interval one counted
+    break FRONT_LEADS ahead of the edge and a nearer one, plus breaks that must
+    not count: beside the blade, too deep, and before the steady window."""
+    surface, half_width = SCENE.soil_depth, 0.5 * SCENE.blade_width
+    breaks = [(1, 0.5, 0.0, surface)]   # edge at 0.001 m, before steady_start_x
+    for k, lead in enumerate(FRONT_LEADS):  # (step, lead ahead of the edge at that step, y, z)
+        step = 10 * k + 5
+        breaks += [(step, lead, 0.0, surface - 0.01), (step + 1, 0.005, half_width, surface),
+                   (step + 2, 0.2, 2 * half_width, surface),
+                   (step + 3, 0.3, 0.0, surface - 0.6 * SCENE.blade_depth)]
+    path = os.path.join(workdir, "broken.csv")
+    with open(path, "w") as out:
+        out.write("step,time_s,atomA,atomB,x_m,y_m,z_m,mode,sigma_max_Pa,tau_max_Pa\n")
+        for step, lead, y, z in breaks:
+            out.write("%d,%.12g,1,2,%.12g,%.12g,%.12g,shear,0,0\n"
+                      % (step, 5.0 + step * BREAK_DT, step * BREAK_DT + lead, y, z))
+    return path
+
+
+def check_bond_front():
+    workdir = tempfile.mkdtemp(prefix="soil-response-breaks-")
+    mean, std = soil_response.bond_failure_front(write_breaks(workdir), SCENE, 0.01)
+    decktest.require(math.isclose(mean, np.mean(FRONT_LEADS), abs_tol=1e-9) and
+                     math.isclose(std, np.std(FRONT_LEADS, ddof=1), abs_tol=1e-9),
+                     "bond failure front %.4f ± %.4f m over 4 intervals (expected %.4f ± %.4f m): breaks "
+                     "beside the blade, too deep or before the steady window do not count"
+                     % (mean, std, np.mean(FRONT_LEADS), np.std(FRONT_LEADS, ddof=1)))
+    decktest.cleanup(workdir)
+
+
 def check_files():
     import vtk
     snap, _ = trench_bed()
@@ -124,8 +160,8 @@ def check_files():
     matched = soil_response.match_snapshots(os.path.join(workdir, "soil_positions.dump"))
     decktest.require(np.array_equal(matched.ids, snap.ids) and np.allclose(matched.end, snap.end),
                      "the dump's snapshots are matched by id (end snapshot written in reverse order)")
-    analysis = soil_response.analyse(os.path.join(workdir, "soil_positions.dump"), SCENE, 45.0, 30.0,
-                                     workdir, vtk=True)
+    analysis = soil_response.analyse(os.path.join(workdir, "soil_positions.dump"), write_breaks(workdir), 0.01,
+                                     SCENE, {"narrow": 45.0, "wide": 30.0}, workdir, vtk=True)
     files = analysis["files"]
     decktest.require(all(os.path.getsize(path) > 0 for path in files.values()) and len(files) == 7,
                      "analyse() wrote %s" % ", ".join(sorted(files)))
@@ -161,6 +197,7 @@ def check_uee():
 def test():
     check_trench()
     check_rupture()
+    check_bond_front()
     check_files()
     check_uee()
 

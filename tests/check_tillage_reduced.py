@@ -10,8 +10,8 @@
     as the blade and between half the working depth and D + 2 largest
     particles deep (the surface is read from particle tops); the disturbed cross-section positive,
     above half the blade's section w D (the soil in its path is lifted over
-    it) and below the bin's W H; the rupture distance positive, finite and
-    within BREAK_REACH_DEPTHS working depths; the CSVs and PNGs written, the
+    it) and below the bin's W H; both rupture distances (surface rise, bond
+    breaks) positive, finite and within BREAK_REACH_DEPTHS working depths; the CSVs and PNGs written, the
     summary lines printed;
   - a second case that changes only the blade speed reuses the cached bin.
 Bad input (a negative working depth, an unknown variable) fails with a
@@ -96,10 +96,12 @@ def check_soil_response(result, screen):
     decktest.require(0.5 * width * depth <= area <= section,
                      "disturbed cross-section %.4f m^2, within [w D / 2 = %.4f, W H = %.4f] m^2"
                      % (area, 0.5 * width * depth, section))
-    decktest.require(math.isfinite(rupture) and 0 < rupture <= BREAK_REACH_DEPTHS * depth,
-                     "rupture distance %.3f m ahead of the edge, in (0, %g D] (UEE narrow %.3f m, wide %.3f m)"
-                     % (rupture, BREAK_REACH_DEPTHS, response["uee_rupture_distance_narrow_m"],
-                        response["uee_rupture_distance_wide_m"]))
+    front = response["bond_failure_front_m"]
+    decktest.require(all(math.isfinite(d) and 0 < d <= BREAK_REACH_DEPTHS * depth for d in (rupture, front)),
+                     "rupture distance %.3f m (surface rise), %.3f m (bond breaks) ahead of the edge, in (0, %g D] "
+                     "(UEE narrow %.3f m, wide %.3f m)" % (rupture, front, BREAK_REACH_DEPTHS,
+                                                          response["uee_rupture_distance_narrow_m"],
+                                                          response["uee_rupture_distance_wide_m"]))
     decktest.require(all(line in screen for line in ("furrow width", "disturbed area", "rupture distance    DEM")),
                      "the summary prints furrow width, disturbed area and rupture distance (DEM and UEE)")
 
