@@ -18,7 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 
 MOVED_DIAMETERS = 0.5      # moved: displacement above 0.5 d
-SURFACE_DIAMETERS = 0.25   # surface lowered or raised: height change beyond 0.25 d
+SURFACE_DIAMETERS = 0.25   # furrow: surface lowered by more than 0.25 d
+RUPTURE_RISE_DIAMETERS = 0.1   # failed soil ahead: surface risen by more than 0.1 d over the blade's
+                               # width (intact soil rises elastically by well under 0.03 d)
 RESTING_SPEED_FRACTION = 0.05  # resting soil: slower than 5% of the blade speed
 STATIONS = 5
 LAYERS_PER_DEPTH = 5       # coloured layers of D/5 in the side section
@@ -456,7 +458,7 @@ def analyse(dump_path, broken_csv, interval_s, scene, betas, output_dir, vtk=Fal
     values["moved_threshold_m"] = MOVED_DIAMETERS * scene.diameter
     values["surface_heave_max_m"] = float(change.max())
     values["rupture_distance_m"] = rupture_distance(x_edges, y_edges, change, scene.edge_x,
-                                                    0.5 * scene.blade_width, SURFACE_DIAMETERS * scene.diameter)
+                                                    0.5 * scene.blade_width, RUPTURE_RISE_DIAMETERS * scene.diameter)
     values["bond_failure_front_m"], values["bond_failure_front_std_m"] = bond_failure_front(
         broken_csv, scene, interval_s)
     values.update(uee_rupture(scene, betas["narrow"], betas["wide"]))

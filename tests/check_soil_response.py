@@ -99,7 +99,7 @@ def check_rupture():
     end[wedge | stray, 2] += 2 * D
     x_edges, y_edges, change = soil_response.heave_map(snapshots(end), SCENE)
     distance = soil_response.rupture_distance(x_edges, y_edges, change, SCENE.edge_x, 0.5 * SCENE.blade_width,
-                                              soil_response.SURFACE_DIAMETERS * D)
+                                              soil_response.RUPTURE_RISE_DIAMETERS * D)
     decktest.require(math.isclose(distance, 0.28 - SCENE.edge_x, abs_tol=1e-12) and
                      math.isclose(change.max(), 2 * D, rel_tol=1e-9),
                      "rupture distance %.4f m: the raised run x < 0.28 m ahead of the edge at %.3f m, "
