@@ -126,8 +126,9 @@ def furrow_metrics(y_centres, change, half_width, threshold):
     dy = y_centres[1] - y_centres[0]
     lowered = change < -threshold
     candidates = np.flatnonzero(lowered & (np.abs(y_centres) <= half_width))
-    if candidates.size == 0:
-        left, right = 0, -1
+    if candidates.size == 0:  # no furrow: the ridges are the highest rise on either side of the centre
+        left = int(np.argmin(np.abs(y_centres)))
+        right = left - 1
     else:
         left = right = candidates[np.argmin(np.abs(y_centres[candidates]))]
         while left > 0 and lowered[left - 1]:

@@ -6,7 +6,8 @@ exact to rounding:
   - a rectangular trench 6 d wide and 4 d deep carved behind the blade, its
     soil stacked 4 d high on ridges 5 d to each side: furrow width, depth and
     area, ridge heights, disturbed area (equal to the trench's), moved volume
-    (the trench's), throws (lateral 5 d, heave 4 d, forward 0);
+    (the trench's), throws (lateral 5 d, heave 4 d, forward 0); an untouched
+    bed has none of them;
   - a bed whose surface rises 2 d over three cells ahead of the final cutting
     edge, and one stray particle beyond a gap: the rupture distance ends at the
     raised run, not at the stray particle;
@@ -88,6 +89,22 @@ def check_trench():
     decktest.require(all(math.isclose(stats[name], value, abs_tol=1e-12) for name, value in throws.items()),
                      "throws of the moved soil: lateral 5 d, heave 4 d, forward 0 (%s)"
                      % {name: round(stats[name], 6) for name in throws})
+
+
+def check_no_furrow():
+    """An untouched bed has no furrow and no disturbed area; a surface that rose
+    on both sides but nowhere sank keeps its ridges apart, left and right."""
+    rows, _, before, after = soil_response.furrow_stations(snapshots(lattice()[1]), SCENE)
+    decktest.require(all(row["furrow_width_m"] == 0 and row["disturbed_area_m2"] == 0 and
+                         row["ridge_left_m"] == 0 and row["ridge_right_m"] == 0 for row in rows) and
+                     np.array_equal(before, after), "an untouched bed: no furrow, nothing disturbed, no ridge")
+    y_centres = (np.arange(NY) + 0.5) * D - 0.5 * NY * D
+    change = np.zeros(NY)
+    change[2], change[17] = D, 2 * D
+    metrics = soil_response.furrow_metrics(y_centres, change, 0.5 * SCENE.blade_width, 0.25 * D)
+    decktest.require(metrics["furrow_width_m"] == 0 and metrics["ridge_left_m"] == D and
+                     metrics["ridge_right_m"] == 2 * D,
+                     "no furrow, ridges d (left) and 2 d (right) kept apart: %s" % metrics)
 
 
 def check_rupture():
@@ -196,6 +213,7 @@ def check_uee():
 
 def test():
     check_trench()
+    check_no_furrow()
     check_rupture()
     check_bond_front()
     check_files()
