@@ -305,7 +305,9 @@ def uee_draughts(uee, classes, variables):
 
 def soil_response(result, classes, variables, solutions, output_dir):
     """Furrow, heave, throw and rupture distance of the cut (examples/soil_response.py)
-    from its start and end snapshots; adds their figures and files to result."""
+    from its start and end snapshots; adds their figures and files to result. A cut
+    too short to leave a furrow behind the blade gets {"not_measured": why}: the
+    draught stands without it."""
     try:
         import soil_response as response
     except ImportError as missing:
@@ -325,11 +327,15 @@ def soil_response(result, classes, variables, solutions, output_dir):
         steady_start_x=value("steadyStartDistance"))
     betas = {model: None if isinstance(beta, str) else beta
              for model, beta in uee_column(solutions, "beta_N_gamma_deg").items()}
+    dump = os.path.join(output_dir, "soil_positions.dump")
+    if not os.path.exists(dump):
+        raise TillageError("the cut wrote no %s (examples/common/output.in)" % dump)
     try:
-        analysis = response.analyse(os.path.join(output_dir, "soil_positions.dump"), result["broken_bonds_csv"],
+        analysis = response.analyse(dump, result["broken_bonds_csv"],
                                     result["output_interval_s"], scene, betas, output_dir, vtk=value("vtk") == 1)
     except response.ResponseError as failure:
-        raise TillageError("soil response: %s" % failure)
+        result["soil_response"] = {"not_measured": str(failure)}
+        return
     result["soil_response"] = analysis["values"]
     for name, path in analysis["files"].items():
         result[name.replace(".", "_")] = path
@@ -493,6 +499,8 @@ def soil_response_lines(response):
     """Summary lines of the furrow and the rupture distance (examples/soil_response.py)."""
     def metres(value):
         return "n/a" if value is None else "%.3f m" % value
+    if "not_measured" in response:
+        return ["soil response       not measured: %s" % response["not_measured"]]
     return [
         "furrow width        %.3f ± %.3f m, depth %.3f ± %.3f m (mean ± std over the stations)"
         % (response["furrow_width_m"], response["furrow_width_std_m"], response["furrow_depth_m"],
