@@ -166,16 +166,16 @@ void FixActiveZoneMesh::setup_pre_exchange()
     if (omega)
       for (int d = 0; d < 3; d++) omega[i][d] = 0.0;
   }
+  // Both counts on every rank, in this order: each is a collective call.
+  const double frozen = globalCount(frozenBit);
+  const double active = globalCount(groupbit);
   if (comm->me == 0) {
     char message[256];
     snprintf(message, sizeof(message),
-             "active zone: %.0f particles frozen beyond %g m of mesh %s, %.0f active\n",
-             globalCount(frozenBit), activationDistance, meshId.c_str(), globalCount(groupbit));
+             "active zone: %.0f particles frozen beyond %g m of mesh %s, %.0f active\n", frozen,
+             activationDistance, meshId.c_str(), active);
     if (screen) fputs(message, screen);
     if (logfile) fputs(message, logfile);
-  } else {
-    globalCount(frozenBit);
-    globalCount(groupbit);
   }
 }
 

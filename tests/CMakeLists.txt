@@ -56,3 +56,4 @@ add_test(NAME install.runs_from_prefix
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh" "${PROJECT_BINARY_DIR}")
 include(calibration_tests.cmake)
 include(effects_tests.cmake)
+include(active_zone_tests.cmake)

@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Deck test of fix active_zone/mesh on the reduced tillage scene (zone on and
+# off, 1 and 2 ranks) and of its bad input. Needs SOIL_BLADE and SOIL_UEE.
+soil_deck_test(active_zone.reduced_scene check_active_zone.py)
