@@ -57,3 +57,4 @@ add_test(NAME install.runs_from_prefix
 include(calibration_tests.cmake)
 include(effects_tests.cmake)
 include(active_zone_tests.cmake)
+include(hard_tests.cmake)
