@@ -19,6 +19,13 @@ using namespace FixConst;
 
 namespace {
 const int kBrokenBondFields = 10;  // doubles per broken-bond record
+// The broken-bond log is gathered to rank 0 this often (steps), at the end of a run and in a
+// restart: a collective every step would cost more than the breaks.
+const int kLogGatherInterval = 1000;
+// Restart record: [kRestartVersion, counts..., creationDone, time]. Files written before the
+// version marker start with the (non-negative) created count and have 7 counts.
+const double kRestartVersion = -2.0;
+const int kCountsBeforeVersion = 7;
 
 double parseNumber(Error *error, const char *keyword, const char *text)
 {
@@ -37,7 +44,9 @@ double parseNumber(Error *error, const char *keyword, const char *text)
 
 FixParallelBondCreate::FixParallelBondCreate(LAMMPS *lmp, int narg, char **arg)
   : Fix(lmp, narg, arg), gapFraction(0.0), creationDone(false), creationPass(false),
-    restartTimeOffset(0.0), restartTime(-1.0), intactBondCount(NULL), brokenBondLog(NULL)
+    dormantGroupBit(0), logging(false), modelParameters(NULL), modelTypes(0), forcePasses(0),
+    totalsPass(-1), restartTimeOffset(0.0), restartTime(-1.0), intactBondCount(NULL),
+    brokenBondLog(NULL)
 {
   const char *logPath = NULL;
   for (int iarg = 3; iarg < narg; iarg += 2) {
@@ -74,8 +83,9 @@ FixParallelBondCreate::FixParallelBondCreate(LAMMPS *lmp, int narg, char **arg)
 
   grow_arrays(atom->nmax);
   atom->add_callback(0);
-  resetIntactBondCounts();
+  std::fill(intactBondCount, intactBondCount + atom->nmax, 0.0);
 
+  logging = logPath != NULL;
   if (logPath && comm->me == 0) {
     brokenBondLog = fopen(logPath, "w");
     if (!brokenBondLog) {
@@ -130,7 +140,8 @@ void FixParallelBondCreate::setup(int)
 
 void FixParallelBondCreate::end_of_step()
 {
-  writeBrokenBondLog();
+  dormantGroupBit = 0;
+  if (update->ntimestep % kLogGatherInterval == 0) writeBrokenBondLog();
 }
 
 void FixParallelBondCreate::post_run()
@@ -144,16 +155,20 @@ bool FixParallelBondCreate::bondable(int i, int j) const
   return (mask[i] & groupbit) && (mask[j] & groupbit);
 }
 
-void FixParallelBondCreate::resetIntactBondCounts()
+void FixParallelBondCreate::beginForcePass(const soilbond::BondParameters *parameters, int ntypes)
 {
-  std::fill(intactBondCount, intactBondCount + atom->nmax, 0.0);
+  modelParameters = parameters;
+  modelTypes = ntypes;
+  forcePasses++;
+  std::fill(intactBondCount, intactBondCount + atom->nlocal, 0.0);
 }
 
-void FixParallelBondCreate::countIntactBond(int i, int j)
+const soilbond::BondParameters &FixParallelBondCreate::bondParameters(int itype, int jtype) const
 {
-  const int nlocal = atom->nlocal;
-  if (i < nlocal) intactBondCount[i] += 1.0;
-  if (j < nlocal) intactBondCount[j] += 1.0;
+  if (!modelParameters || itype < 1 || jtype < 1 || itype > modelTypes || jtype > modelTypes)
+    error->one(FLERR, "fix parallel_bond/create: bond parameters asked for before the first "
+                      "force computation, or for an atom type outside 1..ntypes");
+  return modelParameters[itype * (modelTypes + 1) + jtype];
 }
 
 void FixParallelBondCreate::recordBrokenBond(soilbond::BreakMode mode, int tagA, int tagB,
@@ -161,7 +176,15 @@ void FixParallelBondCreate::recordBrokenBond(soilbond::BreakMode mode, int tagA,
                                              double maxShearStress)
 {
   localCounts[BROKEN] += 1.0;
-  localCounts[BROKEN_TENSION + static_cast<int>(mode) - static_cast<int>(soilbond::BreakMode::Tension)] += 1.0;
+  switch (mode) {
+    case soilbond::BreakMode::Tension: localCounts[BROKEN_TENSION] += 1.0; break;
+    case soilbond::BreakMode::Shear: localCounts[BROKEN_SHEAR] += 1.0; break;
+    case soilbond::BreakMode::Bending: localCounts[BROKEN_BENDING] += 1.0; break;
+    case soilbond::BreakMode::Twist: localCounts[BROKEN_TWIST] += 1.0; break;
+    case soilbond::BreakMode::Reach: localCounts[BROKEN_REACH] += 1.0; break;
+    case soilbond::BreakMode::None: break;
+  }
+  if (!logging) return;
   BrokenBond record = {static_cast<double>(update->ntimestep), currentTime(),
                        static_cast<double>(tagA), static_cast<double>(tagB),
                        {centre[0], centre[1], centre[2]}, static_cast<double>(mode),
@@ -175,26 +198,31 @@ double FixParallelBondCreate::currentTime() const
 }
 
 // restartedCounts are non-zero on rank 0 only, so they enter the sum once and
-// every rank gets the same totals.
-void FixParallelBondCreate::globalCounts(double *totals) const
+// every rank gets the same totals. Counts change only in force computations, which
+// every rank runs alike, so one reduction serves all columns read after a pass.
+const double *FixParallelBondCreate::globalCounts()
 {
+  if (totalsPass == forcePasses) return totals;
   double local[COUNT_SIZE];
   for (int k = 0; k < COUNT_SIZE; k++) local[k] = localCounts[k] + restartedCounts[k];
   MPI_Allreduce(local, totals, COUNT_SIZE, MPI_DOUBLE, MPI_SUM, world);
   totals[INTACT] = totals[CREATED] - totals[BROKEN];
+  totalsPass = forcePasses;
+  return totals;
 }
 
 double FixParallelBondCreate::compute_vector(int n)
 {
-  double totals[COUNT_SIZE];
-  globalCounts(totals);
-  return totals[n];
+  return globalCounts()[n];
 }
 
 // Gathers every rank's breaks on rank 0 and writes them sorted by (step, atomA,
 // atomB), so the log is the same whatever the number of ranks.
 void FixParallelBondCreate::writeBrokenBondLog()
 {
+  static_assert(sizeof(BrokenBond) == kBrokenBondFields * sizeof(double),
+                "a BrokenBond is gathered as kBrokenBondFields plain doubles");
+  if (!logging) return;
   int localCount = static_cast<int>(brokenBonds.size());
   int anyBroken = 0;
   MPI_Allreduce(&localCount, &anyBroken, 1, MPI_INT, MPI_MAX, world);
@@ -234,12 +262,16 @@ void FixParallelBondCreate::writeBrokenBondLog()
 
 void FixParallelBondCreate::write_restart(FILE *fp)
 {
-  double state[COUNT_SIZE + 2];
-  globalCounts(state);
+  // Breaks logged so far belong to the file's past: a continued run must not repeat them.
+  writeBrokenBondLog();
+  const double *counts = globalCounts();
   if (comm->me != 0) return;
-  state[COUNT_SIZE] = creationDone ? 1.0 : 0.0;
+  double state[COUNT_SIZE + 3];
+  state[0] = kRestartVersion;
+  std::copy(counts, counts + COUNT_SIZE, state + 1);
+  state[COUNT_SIZE + 1] = creationDone ? 1.0 : 0.0;
   // The file's step is update->ntimestep again when it is read back.
-  state[COUNT_SIZE + 1] = currentTime();
+  state[COUNT_SIZE + 2] = currentTime();
   const int size = static_cast<int>(sizeof(state));
   fwrite(&size, sizeof(int), 1, fp);
   fwrite(state, sizeof(state), 1, fp);
@@ -248,10 +280,14 @@ void FixParallelBondCreate::write_restart(FILE *fp)
 void FixParallelBondCreate::restart(char *buffer)
 {
   const double *state = reinterpret_cast<const double *>(buffer);
+  const bool versioned = state[0] == kRestartVersion;
+  const int counts = versioned ? static_cast<int>(COUNT_SIZE) : kCountsBeforeVersion;
+  if (versioned) state++;
   // Totals live on rank 0 only, so that the sum over ranks counts them once.
-  for (int k = 0; k < COUNT_SIZE; k++) restartedCounts[k] = comm->me == 0 ? state[k] : 0.0;
-  creationDone = state[COUNT_SIZE] != 0.0;
-  restartTime = state[COUNT_SIZE + 1];
+  std::fill(restartedCounts, restartedCounts + COUNT_SIZE, 0.0);
+  for (int k = 0; k < counts; k++) restartedCounts[k] = comm->me == 0 ? state[k] : 0.0;
+  creationDone = state[counts] != 0.0;
+  restartTime = state[counts + 1];
 }
 
 void FixParallelBondCreate::grow_arrays(int nmax)

@@ -15,6 +15,7 @@ FixStyle(parallel_bond/create,FixParallelBondCreate)
 #include <cstdio>
 #include <vector>
 
+#include "atom.h"
 #include "fix.h"
 #include "parallel_bond_kernel.h"
 
@@ -22,9 +23,9 @@ namespace LAMMPS_NS {
 
 class FixParallelBondCreate : public Fix {
  public:
-  // Global vector f_ID[1..7], usable in thermo.
+  // Global vector f_ID[1..8], usable in thermo.
   enum Count { CREATED, INTACT, BROKEN, BROKEN_TENSION, BROKEN_SHEAR, BROKEN_BENDING,
-               BROKEN_TWIST, COUNT_SIZE };
+               BROKEN_TWIST, BROKEN_REACH, COUNT_SIZE };
 
   FixParallelBondCreate(class LAMMPS *, int, char **);
   ~FixParallelBondCreate();
@@ -41,14 +42,31 @@ class FixParallelBondCreate : public Fix {
   void copy_arrays(int, int, int);
   double memory_usage();
 
+  // --- for other fixes -------------------------------------------------------
+  // In this step's force computation, pairs that hold no bond state and have an atom with
+  // groupbit in its mask get the bond the bonding step gave them: zero load at the current
+  // distance, within the bonding gap, not counted as created. For a fix that dropped the pairs
+  // of atoms that have not moved since bonding (fix active_zone). Cleared at the end of the step.
+  void restoreDormantBonds(int groupbit) { dormantGroupBit |= groupbit; }
+  // Bond radius multiplier, stiffnesses and strengths of a type pair, as the model uses them
+  // (valid once a force computation has run).
+  const soilbond::BondParameters &bondParameters(int itype, int jtype) const;
+
   // --- called by the parallel-bond cohesion model ---------------------------
   // True during the one force computation in which bonds are created.
   bool creatingBonds() const { return creationPass; }
+  int dormantBondGroupBit() const { return dormantGroupBit; }
   bool bondable(int i, int j) const;
   // Largest surface gap bonded at creation, relative to r_i + r_j (-).
   double bondingGap() const { return gapFraction; }
-  void resetIntactBondCounts();
-  void countIntactBond(int i, int j);
+  // Start of a force computation: the model's per-type-pair parameters, and a new count.
+  void beginForcePass(const soilbond::BondParameters *parameters, int ntypes);
+  void countIntactBond(int i, int j)
+  {
+    const int nlocal = atom->nlocal;
+    if (i < nlocal) intactBondCount[i] += 1.0;
+    if (j < nlocal) intactBondCount[j] += 1.0;
+  }
   // Called only on the rank that owns the lower-tag atom of the pair.
   void recordCreatedBond() { localCounts[CREATED] += 1.0; }
   void recordBrokenBond(soilbond::BreakMode mode, int tagA, int tagB, const double *centre,
@@ -63,12 +81,19 @@ class FixParallelBondCreate : public Fix {
     double maxNormalStress, maxShearStress;
   };
   void writeBrokenBondLog();
-  double currentTime() const;                // simulated time (s), across restarts
-  void globalCounts(double *totals) const;  // COUNT_SIZE totals over all ranks
+  double currentTime() const;          // simulated time (s), across restarts
+  const double *globalCounts();        // COUNT_SIZE totals over all ranks, once per force pass
 
   double gapFraction;      // G: bond pairs whose surface gap < G (r_i + r_j)
   bool creationDone;       // bonds were created once; never again (kept in restarts)
   bool creationPass;
+  int dormantGroupBit;     // see restoreDormantBonds
+  bool logging;            // a broken-bond log was asked for (the same on every rank)
+  const soilbond::BondParameters *modelParameters;  // (ntypes+1)^2, the model's
+  int modelTypes;
+  long forcePasses;        // force computations so far: when the cached totals are stale
+  long totalsPass;         // the pass the cached totals belong to (-1: none)
+  double totals[COUNT_SIZE];
   double localCounts[COUNT_SIZE];
   double restartedCounts[COUNT_SIZE];  // totals carried over from a restart file
   double restartTimeOffset;             // (s) read_restart does not restore the time

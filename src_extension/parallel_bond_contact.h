@@ -17,12 +17,15 @@
 #include "cohesion_model_base.h"
 #include "comm.h"
 #include "contact_models.h"
+#include "domain.h"
 #include "error.h"
 #include "fix_parallel_bond_create.h"
+#include "force.h"
 #include "fix_property_global.h"
 #include "global_properties.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "pair_gran.h"
 #include "parallel_bond_kernel.h"
 #include "update.h"
 
@@ -37,8 +40,10 @@ class ParallelBondCohesion : public CohesionModelBase {
                        StrengthSource source, const char *modelName)
     : CohesionModelBase(lmp, hsetup, cmb), strengthSource(source), modelName(modelName),
       isWall(cmb->is_wall()), historyOffset(-1), bending(true), twisting(true),
-      criticalTimeStepError(true), tensionCutoff(true), mohrCoulomb(false), ntypes(0),
-      bondFix(NULL), creating(false), stepTime(0.0)
+      criticalTimeStepError(true), breakAtReach(false), tensionCutoff(true), mohrCoulomb(false),
+      ntypes(0), applyForces(true), bondFix(NULL), creating(false), dormantGroupBit(0),
+      reachGuardSq(0.0),
+      stepTime(0.0)
   {
     if (isWall) return;  // bonds join particles only: no wall history
     // Stored in the frame of the lower-tag atom, so no entry flips with pair order.
@@ -56,6 +61,7 @@ class ParallelBondCohesion : public CohesionModelBase {
     settings.registerOnOff("bending", bending, true);
     settings.registerOnOff("twisting", twisting, true);
     settings.registerOnOff("critical_timestep_error", criticalTimeStepError, true);
+    settings.registerOnOff("break_at_reach", breakAtReach, false);
     if (strengthSource == STRENGTH_FROM_SOIL_PROPERTIES) {
       settings.registerOnOff("tension_cutoff", tensionCutoff, true);
       settings.registerOnOff("mohr_coulomb", mohrCoulomb, false);
@@ -67,6 +73,15 @@ class ParallelBondCohesion : public CohesionModelBase {
   void connectToProperties(PropertyRegistry &registry)
   {
     if (isWall) return;
+    // A ghost image carries its owner's position plus a box length, rounded: two ranks would not
+    // agree bit for bit on a bond across the boundary, so they could break it on different steps.
+    if (domain->xperiodic || domain->yperiodic || domain->zperiodic) {
+      char message[256];
+      snprintf(message, sizeof(message),
+               "%s does not support periodic boundaries (a bond across one would not be computed "
+               "alike on every MPI rank): use 'boundary f f f' or walls", modelName);
+      error->all(FLERR, message);
+    }
     ntypes = atom->ntypes;
     parameters.assign((ntypes + 1) * (ntypes + 1), soilbond::BondParameters());
     double **radiusMultiplier = connectPairProperty(registry, "bondRadiusMultiplier");
@@ -90,7 +105,8 @@ class ParallelBondCohesion : public CohesionModelBase {
         const char *problem = soilbond::validateBondParameters(pairParameters(a, b));
         if (problem) failForTypePair(problem, a, b);
       }
-    checkReachAndTimeStep();
+    registerReach();
+    checkTimeStep();
   }
 
   void beginPass(SurfacesIntersectData &sidata, ForceData &, ForceData &)
@@ -103,12 +119,29 @@ class ParallelBondCohesion : public CohesionModelBase {
     bondFix = static_cast<FixParallelBondCreate *>(
         modify->find_fix_style("parallel_bond/create", 0));
     creating = bondFix && bondFix->creatingBonds();
-    if (bondFix) bondFix->resetIntactBondCounts();
+    dormantGroupBit = bondFix ? bondFix->dormantBondGroupBit() : 0;
+    if (bondFix) bondFix->beginForcePass(&parameters[0], ntypes);
+    pendingBonds.clear();
+    applyForces = sidata.computeflag;
+    // LIGGGHTS calls the model only for pairs closer than contact_distance_factor (r_i + r_j), and
+    // keeps their history at a rebuild only there: an intact bond must stay well inside.
+    const double reach = 1.0 + kReachGuardFraction * (neighbor->contactDistanceFactor - 1.0);
+    reachGuardSq = reach * reach;
     // Setup passes (shearupdate 0) recompute loads without advancing the bond.
     stepTime = sidata.shearupdate ? update->dt : 0.0;
   }
 
-  void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
+  // The pair loop only collected the intact bonds; they are advanced here, one after another
+  // in a tight loop, so that the processor overlaps the long chain of one bond (square root,
+  // divisions) with the next one's instead of waiting for it inside LIGGGHTS' pair loop.
+  void endPass(SurfacesIntersectData &, ForceData &, ForceData &)
+  {
+    if (isWall || pendingBonds.empty()) return;
+    if (bending)
+      twisting ? advancePendingBonds<true, true>() : advancePendingBonds<true, false>();
+    else
+      twisting ? advancePendingBonds<false, true>() : advancePendingBonds<false, false>();
+  }
 
   void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &iForces, ForceData &jForces)
   {
@@ -221,133 +254,238 @@ class ParallelBondCohesion : public CohesionModelBase {
     return fix ? fix->compute_array(a - 1, b - 1) : 0.0;
   }
 
-  // Widens the neighbour reach just as far as an intact bond can stretch, and
-  // checks the time step against the bonded pair's stiffest vibration.
-  void checkReachAndTimeStep()
+  // Stops the run, or breaks the bond when asked to (break_at_reach on), before an intact bond
+  // leaves the distance within which LIGGGHTS still calls the model for its pair.
+  void breakOrStopAtReach(double distanceSq, double radiusSum, const soilbond::BondGeometry &geometry,
+                          soilbond::BondState &state, soilbond::BondLoads &loads, int a, int b)
   {
-    double localRange[3] = {1e300, 1e300, 0.0};  // min radius, min mass, -max radius
-    const int nlocal = atom->nlocal;
-    for (int i = 0; i < nlocal; i++) {
-      localRange[0] = std::min(localRange[0], atom->radius[i]);
-      localRange[1] = std::min(localRange[1], atom->rmass[i]);
-      localRange[2] = std::min(localRange[2], -atom->radius[i]);
+    const double stretchRatio = std::sqrt(distanceSq) / radiusSum;
+    if (breakAtReach) {
+      const soilbond::RimStresses r = soilbond::rimStresses(state, geometry);
+      loads = soilbond::BondLoads();
+      loads.maxNormalStress = r.axial + r.bending;
+      loads.maxShearStress = r.shear + r.twist;
+      loads.breakMode = soilbond::BreakMode::Reach;
+      soilbond::breakBond(state);
+      return;
     }
-    double range[3];
-    MPI_Allreduce(localRange, range, 3, MPI_DOUBLE, MPI_MIN, world);
-    if (range[0] >= 1e300) return;  // no particles yet: checked again at the next run
-    const double minRadius = range[0], minMass = range[1], maxRadius = -range[2];
+    char message[512];
+    snprintf(message, sizeof(message),
+             "%s: the intact bond between atoms %d and %d is stretched to %.6g x (r_i + r_j), "
+             "near the %.6g x the neighbour list keeps for it (contact_distance_factor %.6g): "
+             "use 'neigh_modify contact_distance_factor %.3g' (a larger neighbor skin does not "
+             "help), or the setting 'break_at_reach on' to break such bonds as mode reach",
+             modelName, atom->tag[a], atom->tag[b], stretchRatio, std::sqrt(reachGuardSq),
+             neighbor->contactDistanceFactor, 1.0 + 1.5 * (stretchRatio - 1.0) / kReachGuardFraction);
+    error->one(FLERR, message);
+  }
 
-    const double inertia = 0.4 * minMass * minRadius * minRadius;
-    const soilbond::BondedPairInertia pair = {minMass, minMass, inertia, inertia, minRadius,
-                                              minRadius};
-    double maxStretch = 0.0;
-    double criticalStep = 1e300;
+  void failNonFinite(const soilbond::ParticleKinematics &a, const soilbond::ParticleKinematics &b,
+                     int localA, int localB)
+  {
+    const int tagA = atom->tag[localA], tagB = atom->tag[localB];
+    char message[512];
+    const bool aFinite = finite(a), bFinite = finite(b);
+    snprintf(message, sizeof(message),
+             "%s: non-finite position, velocity or spin at step " BIGINT_FORMAT " reached the bond "
+             "between atoms %d and %d (%s): the run is unstable (time step, stiffness, or an "
+             "input that produced NaN)",
+             modelName, update->ntimestep, tagA, tagB,
+             !aFinite && !bFinite ? "both atoms" : (!aFinite ? "the first atom" :
+                                                   (!bFinite ? "the second atom" : "stored bond loads")));
+    error->one(FLERR, message);
+  }
+
+  static bool finite(const soilbond::ParticleKinematics &k)
+  {
+    for (int d = 0; d < 3; d++)
+      if (!std::isfinite(k.position[d]) || !std::isfinite(k.velocity[d]) ||
+          !std::isfinite(k.angularVelocity[d]))
+        return false;
+    return true;
+  }
+
+  // Widens LIGGGHTS' contact distance factor to the furthest an intact bond reaches: created at up
+  // to (1 + G)(r_i + r_j), stretched until the axial stress alone breaks it (σ̄_c/k̄_n), relative
+  // to the smallest pair, but never more than kMaxStretchAllowance: a bond that still stretches
+  // further meets the run-time guard in updateBond instead of widening every pair's reach.
+  void registerReach()
+  {
+    double minRadius = 1e300;
+    for (int i = 0; i < atom->nlocal; i++) minRadius = std::min(minRadius, atom->radius[i]);
+    MPI_Allreduce(MPI_IN_PLACE, &minRadius, 1, MPI_DOUBLE, MPI_MIN, world);
+    if (minRadius >= 1e300) return;  // no particles yet: registered again at the next run
+    double stretchAllowance = 0.0;
     for (int a = 1; a <= ntypes; a++)
-      for (int b = 1; b <= ntypes; b++) {
-        const soilbond::BondParameters &p = pairParameters(a, b);
-        maxStretch = std::max(maxStretch, soilbond::maxIntactStretch(p));
-        criticalStep = std::min(criticalStep,
-                                soilbond::bondCriticalTimeSteps(pair, contactStiffness("kn", a, b),
-                                                                contactStiffness("kt", a, b), p)
-                                    .critical);
-      }
-
+      for (int b = 1; b <= ntypes; b++)
+        stretchAllowance = std::max(stretchAllowance, soilbond::maxIntactStretch(pairParameters(a, b)) /
+                                                          (2.0 * minRadius));
+    if (stretchAllowance > kMaxStretchAllowance) stretchAllowance = kMaxStretchAllowance;
     const FixParallelBondCreate *fix = static_cast<FixParallelBondCreate *>(
         modify->find_fix_style("parallel_bond/create", 0));
     const double gap = fix ? fix->bondingGap() : 0.0;
-    // Furthest intact bond: created at (1+G)(r_i+r_j), stretched by maxStretch.
-    // Beyond that the kernel breaks it in tension, so no bonded partner can
-    // leave the reach without its bond being broken and logged first.
-    const double excess = gap + maxStretch / (2.0 * minRadius);
-    const double contactFactor = 1.0 + 1.2 * excess + 1e-3;
-    neighbor->register_contact_dist_factor(contactFactor);
-    const double neededSkin = (neighbor->contactDistanceFactor - 1.0) * 2.0 * maxRadius;
-    if (neighbor->skin < neededSkin) {
-      char message[512];
-      snprintf(message, sizeof(message),
-               "%s: neighbor skin %g m is below the reach of the bonds, %g m "
-               "(bonding gap and largest intact stretch): use 'neighbor %g bin' or larger",
-               modelName, neighbor->skin, neededSkin, neededSkin);
-      error->all(FLERR, message);
-    }
-    if (update->dt > criticalStep) {
-      char message[512];
-      snprintf(message, sizeof(message),
-               "%s: time step %g s is above the critical time step of the bonded "
-               "particles, %g s (smallest particle; bond and contact springs in translation, "
-               "bond springs in rotation)",
-               modelName, update->dt, criticalStep);
-      if (criticalTimeStepError)
-        error->all(FLERR, message);
-      else if (comm->me == 0)
-        error->warning(FLERR, message);
-    }
+    // 20 % margin: the guard sits at kReachGuardFraction of the widening, beyond any bond that
+    // the kernel has not already broken in tension.
+    neighbor->register_contact_dist_factor(1.0 + 1.2 * (gap + stretchAllowance) + 1e-3);
   }
 
-  void updateBond(SurfacesCloseData &data, ForceData &iForces, ForceData &jForces)
+  // Critical time step over every particle's own bonded twin (same radius, mass, type pair
+  // properties): no bonded pair vibrates faster than the fastest twin (src_extension/README.md,
+  // "Critical time step"), so the smallest twin step bounds them all.
+  void checkTimeStep()
+  {
+    double criticalStep = 1e300;
+    int criticalType = 0;
+    double criticalRadius = 0.0, criticalMass = 0.0;
+    const int *type = atom->type;
+    for (int i = 0; i < atom->nlocal; i++) {
+      const double radius = atom->radius[i], mass = atom->rmass[i];
+      const double inertia = 0.4 * mass * radius * radius;
+      const soilbond::BondedPairInertia twin = {mass, mass, inertia, inertia, radius, radius};
+      for (int b = 1; b <= ntypes; b++) {
+        const double step = soilbond::bondCriticalTimeSteps(twin, contactStiffness("kn", type[i], b),
+                                                             contactStiffness("kt", type[i], b),
+                                                             pairParameters(type[i], b)).critical;
+        if (step < criticalStep) {
+          criticalStep = step;
+          criticalType = type[i];
+          criticalRadius = radius;
+          criticalMass = mass;
+        }
+      }
+    }
+    struct {
+      double value;
+      int rank;
+    } local = {criticalStep, comm->me}, global;
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+    if (global.value >= 1e300) return;  // no particles yet: checked again at the next run
+    double where[3] = {static_cast<double>(criticalType), criticalRadius, criticalMass};
+    MPI_Bcast(where, 3, MPI_DOUBLE, global.rank, world);
+    if (update->dt <= global.value) return;
+    char message[512];
+    snprintf(message, sizeof(message),
+             "%s: time step %g s is above the critical time step of the bonded particles, %g s "
+             "(particle of type %d, radius %g m, mass %g kg; bond and contact springs in "
+             "translation, bond springs in rotation)",
+             modelName, update->dt, global.value, static_cast<int>(where[0]), where[1], where[2]);
+    if (criticalTimeStepError)
+      error->all(FLERR, message);
+    else if (comm->me == 0)
+      error->warning(FLERR, message);
+  }
+
+  // Called for every pair LIGGGHTS finds within the contact distance: notes the intact bonds (and
+  // creates the new ones) for endPass.
+  void updateBond(SurfacesCloseData &data, ForceData &, ForceData &)
   {
     if (isWall) return;
     double *history = data.contact_history + historyOffset;
-    const soilbond::BondStatus status =
-        static_cast<soilbond::BondStatus>(static_cast<int>(history[soilbond::kHistoryStatus]));
-    if (status == soilbond::BondStatus::Broken) return;
-    if (status == soilbond::BondStatus::NoBond && !creating) return;
-
-    const int i = data.i, j = data.j;
+    const double status = history[soilbond::kHistoryStatus];
+    if (status != static_cast<double>(soilbond::BondStatus::Intact)) {
+      if (status == static_cast<double>(soilbond::BondStatus::Broken)) return;
+      if (!creating && !dormantGroupBit) return;
+      if (!createsBond(data)) return;
+      createBondAt(data, history);
+    }
     const int *tag = atom->tag;
     // The lower tag is A on every rank, so ranks sharing a bond agree bit for bit.
-    const bool iIsA = tag[i] < tag[j];
-    const int a = iIsA ? i : j, b = iIsA ? j : i;
-    const soilbond::ParticleKinematics kinematicsA = {atom->x[a], atom->v[a], atom->omega[a],
-                                                      atom->radius[a]};
-    const soilbond::ParticleKinematics kinematicsB = {atom->x[b], atom->v[b], atom->omega[b],
-                                                      atom->radius[b]};
-    const bool ownsBond = a < atom->nlocal;
-
-    soilbond::BondState state;
-    if (status == soilbond::BondStatus::NoBond) {
-      const double gapLimit = (1.0 + bondFix->bondingGap()) * data.radsum;
-      if (!bondFix->bondable(i, j) || data.rsq > gapLimit * gapLimit) return;
-      state = soilbond::createBond(kinematicsA, kinematicsB);
-      if (ownsBond) bondFix->recordCreatedBond();
-    } else {
-      state = soilbond::BondState::fromHistory(history);
-    }
-
-    const soilbond::BondParameters &params = pairParameters(data.itype, data.jtype);
-    const soilbond::BondGeometry geometry =
-        soilbond::makeBondGeometry(params.bondRadiusMultiplier, kinematicsA.radius,
-                                   kinematicsB.radius);
-    const soilbond::BondLoads loads =
-        soilbond::advanceBond(state, params, geometry, stepTime, kinematicsA, kinematicsB);
-    state.toHistory(history);
-
-    if (loads.breakMode != soilbond::BreakMode::None) {
-      if (data.contact_flags) *data.contact_flags &= ~CONTACT_COHESION_MODEL;
-      if (ownsBond && bondFix) recordBreak(loads, kinematicsA, kinematicsB, tag[a], tag[b]);
-      return;
-    }
-
-    ForceData &forcesA = iIsA ? iForces : jForces;
-    ForceData &forcesB = iIsA ? jForces : iForces;
-    const double force[3] = {loads.forceOnA.x, loads.forceOnA.y, loads.forceOnA.z};
-    const double torqueA[3] = {loads.torqueOnA.x, loads.torqueOnA.y, loads.torqueOnA.z};
-    const double torqueB[3] = {loads.torqueOnB.x, loads.torqueOnB.y, loads.torqueOnB.z};
-    for (int d = 0; d < 3; d++) {
-      forcesA.delta_F[d] += force[d];
-      forcesB.delta_F[d] -= force[d];
-      forcesA.delta_torque[d] += torqueA[d];
-      forcesB.delta_torque[d] += torqueB[d];
-    }
-    data.has_force_update = true;
+    const bool iIsA = tag[data.i] < tag[data.j];
+    const PendingBond pending = {history, data.contact_flags, iIsA ? data.i : data.j,
+                                 iIsA ? data.j : data.i, data.itype, data.jtype};
+    pendingBonds.push_back(pending);
     // Keeps the pair's history through neighbour-list rebuilds.
     if (data.contact_flags) *data.contact_flags |= CONTACT_COHESION_MODEL;
-    if (bondFix) bondFix->countIntactBond(i, j);
+  }
+
+  void createBondAt(const SurfacesCloseData &data, double *history)
+  {
+    const int *tag = atom->tag;
+    const int a = tag[data.i] < tag[data.j] ? data.i : data.j;
+    const int b = a == data.i ? data.j : data.i;
+    soilbond::createBond(kinematics(a), kinematics(b)).toHistory(history);
+    if (creating && a < atom->nlocal) bondFix->recordCreatedBond();
+  }
+
+  soilbond::ParticleKinematics kinematics(int i) const
+  {
+    const soilbond::ParticleKinematics k = {atom->x[i], atom->v[i], atom->omega[i], atom->radius[i]};
+    return k;
+  }
+
+  template <bool kBending, bool kTwisting>
+  void advancePendingBonds()
+  {
+    PairGran *pair = static_cast<PairGran *>(force->pair);
+    double **f = atom->f, **torque = atom->torque;
+    const int nlocal = atom->nlocal;
+    for (size_t k = 0; k < pendingBonds.size(); k++) {
+      const PendingBond &bond = pendingBonds[k];
+      const soilbond::ParticleKinematics kinematicsA = kinematics(bond.a);
+      const soilbond::ParticleKinematics kinematicsB = kinematics(bond.b);
+      const soilbond::BondParameters &params = pairParameters(bond.itype, bond.jtype);
+      const soilbond::BondGeometry geometry = soilbond::makeBondGeometry(
+          params.bondRadiusMultiplier, kinematicsA.radius, kinematicsB.radius);
+      soilbond::BondState state = soilbond::BondState::fromHistory(bond.history);
+      soilbond::BondLoads loads = soilbond::advanceBond<kBending, kTwisting>(
+          state, params, geometry, stepTime, kinematicsA, kinematicsB);
+      if (loads.nonFinite) failNonFinite(kinematicsA, kinematicsB, bond.a, bond.b);
+      // After the kernel: a bond it broke in tension never meets the guard.
+      const double radiusSum = kinematicsA.radius + kinematicsB.radius;
+      double delta[3];
+      for (int d = 0; d < 3; d++) delta[d] = kinematicsA.position[d] - kinematicsB.position[d];
+      const double distanceSq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
+      if (loads.breakMode == soilbond::BreakMode::None &&
+          distanceSq > reachGuardSq * radiusSum * radiusSum)
+        breakOrStopAtReach(distanceSq, radiusSum, geometry, state, loads, bond.a, bond.b);
+      state.toHistory(bond.history);
+
+      if (loads.breakMode != soilbond::BreakMode::None) {
+        if (bond.contactFlags) *bond.contactFlags &= ~CONTACT_COHESION_MODEL;
+        if (bond.a < nlocal && bondFix) recordBreak(loads, kinematicsA, kinematicsB, bond.a, bond.b);
+        continue;
+      }
+      if (bondFix) bondFix->countIntactBond(bond.a, bond.b);
+      if (!applyForces) continue;
+      // newton off: each rank adds the pair's forces to its own atoms only.
+      if (bond.a < nlocal) {
+        const double relax = pair->relax(bond.a);
+        f[bond.a][0] += relax * loads.forceOnA.x;
+        f[bond.a][1] += relax * loads.forceOnA.y;
+        f[bond.a][2] += relax * loads.forceOnA.z;
+        torque[bond.a][0] += relax * loads.torqueOnA.x;
+        torque[bond.a][1] += relax * loads.torqueOnA.y;
+        torque[bond.a][2] += relax * loads.torqueOnA.z;
+      }
+      if (bond.b < nlocal) {
+        const double relax = pair->relax(bond.b);
+        f[bond.b][0] -= relax * loads.forceOnA.x;
+        f[bond.b][1] -= relax * loads.forceOnA.y;
+        f[bond.b][2] -= relax * loads.forceOnA.z;
+        torque[bond.b][0] += relax * loads.torqueOnB.x;
+        torque[bond.b][1] += relax * loads.torqueOnB.y;
+        torque[bond.b][2] += relax * loads.torqueOnB.z;
+      }
+      if (pair->evflag)
+        pair->ev_tally_xyz(bond.a, bond.b, nlocal, 0, 0.0, 0.0, loads.forceOnA.x, loads.forceOnA.y,
+                           loads.forceOnA.z, delta[0], delta[1], delta[2]);
+    }
+  }
+
+  // A pair without bond state gets one in the bonding pass, or when one of its atoms is in the
+  // group whose dormant bonds are being restored; either way only within the bonding gap.
+  bool createsBond(const SurfacesCloseData &data) const
+  {
+    if (!creating && !((atom->mask[data.i] | atom->mask[data.j]) & dormantGroupBit)) return false;
+    if (!bondFix->bondable(data.i, data.j)) return false;
+    const double gapLimit = (1.0 + bondFix->bondingGap()) * data.radsum;
+    return data.rsq <= gapLimit * gapLimit;
   }
 
   void recordBreak(const soilbond::BondLoads &loads, const soilbond::ParticleKinematics &a,
-                   const soilbond::ParticleKinematics &b, int tagA, int tagB)
+                   const soilbond::ParticleKinematics &b, int localA, int localB)
   {
+    const int tagA = atom->tag[localA], tagB = atom->tag[localB];
     // Bond centre: on the centre line, midway between the two surfaces.
     double centreLine[3], distanceSq = 0.0;
     for (int d = 0; d < 3; d++) {
@@ -362,18 +500,35 @@ class ParallelBondCohesion : public CohesionModelBase {
                               loads.maxShearStress);
   }
 
+
+  // Guard at 90 % of the widened reach; a stretch allowance of at most 10 % of r_i + r_j.
+  static constexpr double kReachGuardFraction = 0.9;
+  static constexpr double kMaxStretchAllowance = 0.1;
+
   const StrengthSource strengthSource;
   const char *modelName;
   const bool isWall;
   int historyOffset;
   bool bending, twisting;      // moment transmission (settings)
   bool criticalTimeStepError;  // off: a time step above critical only warns
+  bool breakAtReach;           // on: a bond about to leave the reach breaks (mode reach), no error
   bool tensionCutoff, mohrCoulomb;  // strength rule of parallel_bond/soil
   int ntypes;
   std::vector<soilbond::BondParameters> parameters;  // per type pair
+  // An intact bond met in the pair loop, advanced in endPass. A is the lower-tag atom.
+  struct PendingBond {
+    double *history;
+    int *contactFlags;
+    int a, b;  // local or ghost indices
+    int itype, jtype;
+  };
+  std::vector<PendingBond> pendingBonds;
+  bool applyForces;  // the pass adds forces (LIGGGHTS' computeflag)
   FixParallelBondCreate *bondFix;
   bool creating;
-  double stepTime;  // dt of this pass (s); 0 in setup passes
+  int dormantGroupBit;  // atoms whose dormant bonds are restored in this pass (0: none)
+  double reachGuardSq;  // (guard distance / (r_i + r_j))^2
+  double stepTime;      // dt of this pass (s); 0 in setup passes
 };
 
 }  // namespace ContactModels

@@ -22,6 +22,15 @@
 #include <cstddef>
 #include <cstring>
 
+// The per-step path is inlined whole into the host; what runs once per bond stays out of it.
+#if defined(__GNUC__)
+#define SOILBOND_COLD __attribute__((noinline, cold))
+#define SOILBOND_HOT_INLINE inline __attribute__((always_inline))
+#else
+#define SOILBOND_COLD
+#define SOILBOND_HOT_INLINE inline
+#endif
+
 namespace soilbond {
 
 const double kPi = 3.14159265358979323846;
@@ -116,7 +125,8 @@ inline double maxIntactStretch(const BondParameters& p) {
 
 enum class BondStatus { NoBond = 0, Intact = 1, Broken = 2 };
 
-enum class BreakMode { None = 0, Tension, Shear, Bending, Twist };
+// Reach: broken by the host because the pair was about to leave its neighbour reach (on request).
+enum class BreakMode { None = 0, Tension, Shear, Bending, Twist, Reach };
 
 inline const char* breakModeName(BreakMode mode) {
   switch (mode) {
@@ -124,6 +134,7 @@ inline const char* breakModeName(BreakMode mode) {
     case BreakMode::Shear: return "shear";
     case BreakMode::Bending: return "bending";
     case BreakMode::Twist: return "twist";
+    case BreakMode::Reach: return "reach";
     case BreakMode::None: break;
   }
   return "none";
@@ -198,8 +209,8 @@ inline BondState createBond(const ParticleKinematics& a, const ParticleKinematic
   return s;
 }
 
-// Marks the bond broken and clears its loads (also for a host that must break a bond whose partner
-// leaves its neighbour reach).
+// Marks the bond broken and clears its loads (also for a host that breaks a bond whose partner is
+// about to leave its neighbour reach).
 inline void breakBond(BondState& s) {
   s = BondState();
   s.status = BondStatus::Broken;
@@ -212,10 +223,24 @@ struct BondLoads {
   Vec3 forceOnA;           // (N); the force on B is −forceOnA
   Vec3 torqueOnA;          // about A's centre (N·m)
   Vec3 torqueOnB;          // about B's centre (N·m)
-  double maxNormalStress;  // σ_max (Pa), tension positive
+  double maxNormalStress;  // σ_max (Pa), tension positive (see advanceBond for when it is set)
   double maxShearStress;   // τ_max (Pa)
   BreakMode breakMode;     // None unless the bond broke in this step (then all loads are zero)
+  bool nonFinite;          // a position, velocity or stored load was NaN or infinite: nothing applied
 };
+
+// The four peak-stress terms of a bond's stored loads (Pa): axial −F̄_n/Ā (tension positive),
+// bending |M̄_s|R̄/Ī, shear |F̄_s|/Ā, twist |M̄_n|R̄/J̄.
+struct RimStresses {
+  double axial, bending, shear, twist;
+};
+
+inline RimStresses rimStresses(const BondState& s, const BondGeometry& g) {
+  const double inverseArea = 1.0 / g.bondArea;
+  RimStresses r = {-s.normalForce * inverseArea, norm(s.bendingMoment) * g.bondRadius / g.bondMomentOfInertia,
+                   norm(s.shearForce) * inverseArea, std::fabs(s.twistMoment) * g.bondRadius / g.bondPolarMoment};
+  return r;
+}
 
 namespace detail {
 
@@ -229,39 +254,55 @@ struct BondPlaneTransport {
   Vec3 normal;
   double cosSpin, sinSpin;
 
-  BondPlaneTransport(const Vec3& oldNormal, const Vec3& newNormal, double spinAngle)
-      : swingAxis(oldNormal + newNormal), swingScale(1.0 / (1.0 + dot(oldNormal, newNormal))), normal(newNormal) {
+  SOILBOND_HOT_INLINE BondPlaneTransport(const Vec3& oldNormal, const Vec3& newNormal, double spinAngle)
+      : swingAxis(oldNormal + newNormal), normal(newNormal) {
     const double t = 0.5 * spinAngle;
-    const double den = 1.0 / (1.0 + t * t);
-    cosSpin = (1.0 - t * t) * den;
-    sinSpin = 2.0 * t * den;
+    const double swingDenominator = 1.0 + dot(oldNormal, newNormal);
+    const double spinDenominator = 1.0 + t * t;
+    // One division serves both denominators: it is the slow operation here.
+    const double inverseProduct = 1.0 / (swingDenominator * spinDenominator);
+    swingScale = spinDenominator * inverseProduct;
+    const double spinScale = swingDenominator * inverseProduct;
+    cosSpin = (1.0 - t * t) * spinScale;
+    sinSpin = 2.0 * t * spinScale;
   }
 
-  Vec3 apply(const Vec3& v) const {
+  SOILBOND_HOT_INLINE Vec3 apply(const Vec3& v) const {
     const Vec3 swung = v - swingAxis * (dot(v, normal) * swingScale);
     return swung * cosSpin + cross(normal, swung) * sinSpin;
   }
 };
 
-inline BreakMode classifyBreak(double axialStress, double bendingStress, double shearStress, double twistStress,
-                               double normalStrength, double shearStrength) {
-  const double normalStress = axialStress + bendingStress;
-  const double tangentialStress = shearStress + twistStress;
-  const bool normalFails = normalStress >= normalStrength;
-  const bool shearFails = tangentialStress >= shearStrength;
-  if (!normalFails && !shearFails) return BreakMode::None;
-  // Both failed: the larger stress/strength ratio governs (compared without dividing).
+// Which mode broke a bond, given which of the two criteria failed: where both did, the larger
+// stress/strength ratio governs (compared without dividing); within a criterion, the larger term.
+inline BreakMode classifyBreak(bool normalFails, bool shearFails, const RimStresses& r, double normalStrength,
+                               double shearStrength) {
+  const double normalStress = r.axial + r.bending;
+  const double tangentialStress = r.shear + r.twist;
   const bool normalGoverns =
       normalFails && (!shearFails || normalStress * shearStrength >= tangentialStress * normalStrength);
-  if (normalGoverns) return axialStress >= bendingStress ? BreakMode::Tension : BreakMode::Bending;
-  return shearStress >= twistStress ? BreakMode::Shear : BreakMode::Twist;
+  if (normalGoverns) return r.axial >= r.bending ? BreakMode::Tension : BreakMode::Bending;
+  return r.shear >= r.twist ? BreakMode::Shear : BreakMode::Twist;
+}
+
+// Out of the hot path: a bond breaks once in its life.
+SOILBOND_COLD inline void breakWithStresses(BondState& state, const BondGeometry& geometry, bool normalFails,
+                                            bool shearFails, double normalStrength, double shearStrength,
+                                            BondLoads& loads) {
+  const RimStresses r = rimStresses(state, geometry);
+  loads.maxNormalStress = r.axial + r.bending;
+  loads.maxShearStress = r.shear + r.twist;
+  loads.breakMode = classifyBreak(normalFails, shearFails, r, normalStrength, shearStrength);
+  breakBond(state);
 }
 
 }  // namespace detail
 
 // Advances an intact bond by one time step dt (s) and returns its loads; a bond that is not intact
 // is left alone and gives zero loads. kBending/kTwisting fix at compile time whether moments of
-// that kind are transmitted, so "off" costs nothing.
+// that kind are transmitted, so "off" costs nothing. The peak stresses are returned only when the
+// bond breaks (rimStresses() gives them for any state): the break test itself needs no square root
+// and no division (see the derivation in src_extension/README.md, "Break test without division").
 //
 // Normal force from the change of centre distance (exact, no drift): F̄_n = −k̄_n·Ā·(d − d0).
 // Shear force and moments are incremental, after carrying the stored vectors into the new plane:
@@ -270,7 +311,7 @@ inline BreakMode classifyBreak(double axialStress, double bendingStress, double 
 // Δθ = (ω_B − ω_A)·dt, split into the n and shear-plane parts. The contact point lies on the centre
 // line at the middle of the overlap (or gap): at distance (d + r_A − r_B)/2 from A's centre.
 template <bool kBending, bool kTwisting>
-inline BondLoads advanceBond(BondState& state, const BondParameters& params, const BondGeometry& geometry, double dt,
+SOILBOND_HOT_INLINE BondLoads advanceBond(BondState& state, const BondParameters& params, const BondGeometry& geometry, double dt,
                              const ParticleKinematics& a, const ParticleKinematics& b) {
   BondLoads loads = BondLoads();
   if (state.status != BondStatus::Intact) return loads;
@@ -314,21 +355,29 @@ inline BondLoads advanceBond(BondState& state, const BondParameters& params, con
   state.normal = normal;
   state.normalForce = -params.bondNormalStiffness * geometry.bondArea * (distance - state.referenceDistance);
 
-  const double axialStress = -state.normalForce / geometry.bondArea;
-  const double bendingStress =
-      kBending ? norm(state.bendingMoment) * geometry.bondRadius / geometry.bondMomentOfInertia : 0.0;
-  const double shearStress = norm(state.shearForce) / geometry.bondArea;
-  const double twistStress =
-      kTwisting ? std::fabs(state.twistMoment) * geometry.bondRadius / geometry.bondPolarMoment : 0.0;
+  // σ_max ≥ σ̄_c and τ_max ≥ τ̄_c, each multiplied by ĀR̄ > 0 (ĀR̄/Ī = 4/R̄, ĀR̄/J̄ = 2/R̄):
+  //   4|M̄_s| ≥ (σ̄_c·Ā + F̄_n)·R̄            and   |F̄_s|·R̄ ≥ τ̄_c·ĀR̄ − 2|M̄_n|,
+  // with τ̄_c·ĀR̄ = c̄·ĀR̄ + max(0, F̄_n)·R̄·tan φ̄; a side that is ≤ 0 fails at once, else squares compare.
   const BondStrengths& strength = params.strength;
-  const double shearStrength = strength.bondShearStrength + std::max(0.0, -axialStress) * strength.bondShearFriction;
-
-  loads.maxNormalStress = axialStress + bendingStress;
-  loads.maxShearStress = shearStress + twistStress;
-  loads.breakMode = detail::classifyBreak(axialStress, bendingStress, shearStress, twistStress,
-                                          strength.bondNormalStrength, shearStrength);
-  if (loads.breakMode != BreakMode::None) {
-    breakBond(state);
+  const double radius = geometry.bondRadius;
+  const double areaRadius = geometry.bondArea * radius;
+  const double normalMargin = (strength.bondNormalStrength * geometry.bondArea + state.normalForce) * radius;
+  const double compression = std::max(0.0, state.normalForce);
+  const double shearCapacity = strength.bondShearStrength * areaRadius + compression * radius * strength.bondShearFriction;
+  const double shearMargin = kTwisting ? shearCapacity - 2.0 * std::fabs(state.twistMoment) : shearCapacity;
+  const double bendingSq = kBending ? 16.0 * dot(state.bendingMoment, state.bendingMoment) : 0.0;
+  const double shearSq = dot(state.shearForce, state.shearForce) * (radius * radius);
+  // NaN fails every comparison and an infinity reaches the sum: one test finds both.
+  if (!(std::fabs(normalMargin) + std::fabs(shearMargin) + bendingSq + shearSq <= 1.7976931348623157e308)) {
+    loads.nonFinite = true;
+    return loads;
+  }
+  const bool normalFails = normalMargin <= 0.0 || bendingSq >= normalMargin * normalMargin;
+  const bool shearFails = shearMargin <= 0.0 || shearSq >= shearMargin * shearMargin;
+  if (normalFails || shearFails) {
+    const double shearStrength = strength.bondShearStrength + compression / geometry.bondArea * strength.bondShearFriction;
+    detail::breakWithStresses(state, geometry, normalFails, shearFails, strength.bondNormalStrength, shearStrength,
+                              loads);
     return loads;
   }
 
@@ -341,14 +390,23 @@ inline BondLoads advanceBond(BondState& state, const BondParameters& params, con
   return loads;
 }
 
-// Same, with bending and twisting taken from params at run time (hoist this choice where it matters).
+// Same, with bending and twisting taken from params at run time (hoist this choice where it matters),
+// and the peak stresses returned on every step, also while the bond holds.
 inline BondLoads advanceBond(BondState& state, const BondParameters& params, const BondGeometry& geometry, double dt,
                              const ParticleKinematics& a, const ParticleKinematics& b) {
+  BondLoads loads;
   if (params.bending)
-    return params.twisting ? advanceBond<true, true>(state, params, geometry, dt, a, b)
-                           : advanceBond<true, false>(state, params, geometry, dt, a, b);
-  return params.twisting ? advanceBond<false, true>(state, params, geometry, dt, a, b)
-                         : advanceBond<false, false>(state, params, geometry, dt, a, b);
+    loads = params.twisting ? advanceBond<true, true>(state, params, geometry, dt, a, b)
+                            : advanceBond<true, false>(state, params, geometry, dt, a, b);
+  else
+    loads = params.twisting ? advanceBond<false, true>(state, params, geometry, dt, a, b)
+                            : advanceBond<false, false>(state, params, geometry, dt, a, b);
+  if (state.status == BondStatus::Intact && !loads.nonFinite) {
+    const RimStresses r = rimStresses(state, geometry);
+    loads.maxNormalStress = r.axial + r.bending;
+    loads.maxShearStress = r.shear + r.twist;
+  }
+  return loads;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -12,7 +12,7 @@ BAD_INPUTS = [
     ({"createArgs": "gap"}, "keyword without value"),
     ({"createArgs": "spacing 0.1"}, "unknown keyword 'spacing'"),
     ({"timeStep": 1e-2}, "is above the critical time step of the bonded particles"),
-    ({"skin": 1e-6}, "neighbor skin 1e-06 m is below the reach of the bonds"),
+    ({"boundaryStyle": "p f f"}, "does not support periodic boundaries"),
     ({"cohesionModel": "off"}, "fix parallel_bond/create needs pair_style gran with 'cohesion parallel_bond'"),
     ({"cohesionModel": "parallel_bond bending maybe"}, "unknown option or wrong keyword order: 'maybe'"),
 ]
@@ -21,6 +21,10 @@ BAD_INPUTS = [
 def test():
     workdir = decktest.run("bond_input.in", {}, "launcher")
     decktest.require(True, "the valid two-sphere deck runs")
+    decktest.cleanup(workdir)
+    # The bonds' reach is the model's contact distance, guarded at run time: any skin will do.
+    workdir = decktest.run("bond_input.in", {"skin": 1e-6}, "launcher")
+    decktest.require(True, "a neighbour skin of 1e-6 m runs (no static reach rule)")
     decktest.cleanup(workdir)
     for variables, message in BAD_INPUTS:
         workdir = decktest.run("bond_input.in", variables, "launcher", expect_error=message)
