@@ -27,7 +27,7 @@ const char *const kUsage =
 
 FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
   : Fix(lmp, narg, arg), activationDistance(-1.0), frozenBit(0), activatedBit(0), meshFix(NULL),
-    frozeOnce(false), activatedTotal(0.0)
+    frozeOnce(false), frozenAtStart(0)
 {
   char message[512];
   const char *frozenName = NULL;
@@ -135,15 +135,23 @@ bool FixActiveZoneMesh::withinReach(const double *lo, const double *hi, const do
   return distanceSq < distance * distance;
 }
 
-double FixActiveZoneMesh::globalCount(int bit) const
+void FixActiveZoneMesh::gatherFrozenCentres()
 {
+  std::vector<double> local;
   const int *mask = atom->mask;
+  double **x = atom->x;
   const int nlocal = atom->nlocal;
-  double local = 0.0, total = 0.0;
   for (int i = 0; i < nlocal; i++)
-    if (mask[i] & bit) local += 1.0;
-  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
-  return total;
+    if (mask[i] & frozenBit) local.insert(local.end(), x[i], x[i] + 3);
+  const int count = static_cast<int>(local.size());
+  std::vector<int> counts(comm->nprocs), offsets(comm->nprocs, 0);
+  MPI_Allgather(&count, 1, MPI_INT, &counts[0], 1, MPI_INT, world);
+  for (int p = 1; p < comm->nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
+  frozenCentres.resize(offsets[comm->nprocs - 1] + counts[comm->nprocs - 1]);
+  MPI_Allgatherv(local.empty() ? NULL : &local[0], count, MPI_DOUBLE,
+                 frozenCentres.empty() ? NULL : &frozenCentres[0], &counts[0], &offsets[0],
+                 MPI_DOUBLE, world);
+  frozenAtStart = frozenCentres.size() / 3;
 }
 
 void FixActiveZoneMesh::setup_pre_exchange()
@@ -166,14 +174,12 @@ void FixActiveZoneMesh::setup_pre_exchange()
     if (omega)
       for (int d = 0; d < 3; d++) omega[i][d] = 0.0;
   }
-  // Both counts on every rank, in this order: each is a collective call.
-  const double frozen = globalCount(frozenBit);
-  const double active = globalCount(groupbit);
+  gatherFrozenCentres();
   if (comm->me == 0) {
     char message[256];
     snprintf(message, sizeof(message),
-             "active zone: %.0f particles frozen beyond %g m of mesh %s, %.0f active\n", frozen,
-             activationDistance, meshId.c_str(), active);
+             "active zone: %zu particles frozen beyond %g m of mesh %s\n", frozenAtStart,
+             activationDistance, meshId.c_str());
     if (screen) fputs(message, screen);
     if (logfile) fputs(message, logfile);
   }
@@ -187,28 +193,34 @@ void FixActiveZoneMesh::post_integrate()
   const int nall = atom->nlocal + atom->nghost;
   for (int i = 0; i < nall; i++) mask[i] &= ~activatedBit;
 
-  // Frozen particles have not moved, so every rank decides alike for them.
+  // Every rank holds the centres of all frozen particles, which do not move,
+  // and the mesh's global box: all decide alike without communicating.
   double lo[3], hi[3];
   toolBounds(lo, hi);
-  double **x = atom->x;
-  const int nlocal = atom->nlocal;
-  int reached = 0, anyReached = 0;
-  for (int i = 0; i < nlocal && !reached; i++)
-    reached = (mask[i] & frozenBit) && withinReach(lo, hi, x[i], activationDistance);
-  MPI_Allreduce(&reached, &anyReached, 1, MPI_INT, MPI_MAX, world);
-  if (!anyReached) return;
+  const size_t entries = frozenCentres.size();
+  bool reached = false;
+  for (size_t k = 0; k < entries && !reached; k += 3)
+    reached = withinReach(lo, hi, &frozenCentres[k], activationDistance);
+  if (!reached) return;
+
   // Once the tool reaches one, all frozen particles within a further skin
   // wake together: the lists are rebuilt about once per skin of tool travel,
   // not in every step.
   const double batchDistance = activationDistance + neighbor->skin;
-  double local = 0.0, activated = 0.0;
+  double **x = atom->x;
+  const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & frozenBit) || !withinReach(lo, hi, x[i], batchDistance)) continue;
-    mask[i] = (mask[i] & ~frozenBit) | groupbit | activatedBit;
-    local += 1.0;
+    if ((mask[i] & frozenBit) && withinReach(lo, hi, x[i], batchDistance))
+      mask[i] = (mask[i] & ~frozenBit) | groupbit | activatedBit;
   }
-  MPI_Allreduce(&local, &activated, 1, MPI_DOUBLE, MPI_SUM, world);
-  activatedTotal += activated;
+  size_t kept = 0;
+  for (size_t k = 0; k < entries; k += 3) {
+    if (withinReach(lo, hi, &frozenCentres[k], batchDistance)) continue;
+    for (int d = 0; d < 3; d++) frozenCentres[kept + d] = frozenCentres[k + d];
+    kept += 3;
+  }
+  frozenCentres.resize(kept);
+
   // Rebuilt in this step (decide() follows post_integrate): the new pairs
   // are computed at once, and borders carry the new masks to the ghosts.
   next_reneighbor = update->ntimestep;
@@ -219,5 +231,6 @@ void FixActiveZoneMesh::post_integrate()
 
 double FixActiveZoneMesh::compute_vector(int n)
 {
-  return n == 0 ? globalCount(frozenBit) : activatedTotal;
+  const double frozen = frozenCentres.size() / 3;
+  return n == 0 ? frozen : frozenAtStart - frozen;
 }

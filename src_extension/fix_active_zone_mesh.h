@@ -12,7 +12,9 @@ FixStyle(active_zone/mesh,FixActiveZoneMesh)
 #ifndef SOIL_FIX_ACTIVE_ZONE_MESH_H
 #define SOIL_FIX_ACTIVE_ZONE_MESH_H
 
+#include <cstddef>
 #include <string>
+#include <vector>
 
 #include "fix.h"
 
@@ -33,7 +35,7 @@ class FixActiveZoneMesh : public Fix {
   class FixMeshSurface *findMesh() const;
   void toolBounds(double *lo, double *hi) const;
   bool withinReach(const double *lo, const double *hi, const double *x, double distance) const;
-  double globalCount(int bit) const;
+  void gatherFrozenCentres();
 
   std::string meshId;
   double activationDistance;  // L (m), from the particle centre to the tool's box
@@ -41,7 +43,9 @@ class FixActiveZoneMesh : public Fix {
   int activatedBit;           // mask bit of the atoms activated in the current step
   class FixMeshSurface *meshFix;
   bool frozeOnce;             // the zone is set once, in the first run; later runs only activate
-  double activatedTotal;      // particles activated so far (all ranks)
+  // x, y, z of every frozen particle of all ranks, the same list on each.
+  std::vector<double> frozenCentres;
+  size_t frozenAtStart;
 };
 
 }
