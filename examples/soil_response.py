@@ -19,6 +19,8 @@ import numpy as np
 
 MOVED_DIAMETERS = 0.5      # moved: displacement above 0.5 d
 SURFACE_DIAMETERS = 0.25   # furrow: surface lowered by more than 0.25 d
+FURROW_GAP_CELLS = 2       # the furrow spans up to two cells of soil standing in it, to
+                           # surface lowered by more than D/2 beyond
 RUPTURE_RISE_DIAMETERS = 0.1   # failed soil ahead: surface risen by more than 0.1 d over the blade's
                                # width (intact soil rises elastically by well under 0.03 d)
 RESTING_SPEED_FRACTION = 0.05  # resting soil: slower than 5% of the blade speed
@@ -119,10 +121,25 @@ def cell_edges(lo, hi, size):
     return np.linspace(lo, hi, max(1, int(round((hi - lo) / size))) + 1)
 
 
-def furrow_metrics(y_centres, change, half_width, threshold):
+def run_edge(lowered, deep, start, step):
+    """The last furrow cell reached from start going by step (+1 or -1): lowered
+    cells in a row, and across up to FURROW_GAP_CELLS other cells (a clod in the
+    furrow, a slab arching over it) when the surface beyond is deep again."""
+    edge, gap, k = start, 0, start + step
+    while 0 <= k < len(lowered) and gap <= FURROW_GAP_CELLS:
+        if (deep if gap else lowered)[k]:
+            edge, gap = k, 0
+        else:
+            gap += 1
+        k += step
+    return edge
+
+
+def furrow_metrics(y_centres, change, half_width, threshold, deep):
     """Furrow of one cross-section from the surface change h_after - h_before (m)
-    per y cell: the run of cells lowered by more than threshold that holds the
-    lowered cell nearest the blade centre (within the blade's half width)."""
+    per y cell: the cells lowered by more than threshold around the lowered cell
+    nearest the blade centre (within the blade's half width); across a gap only
+    to cells lowered by more than deep (m)."""
     dy = y_centres[1] - y_centres[0]
     lowered = change < -threshold
     candidates = np.flatnonzero(lowered & (np.abs(y_centres) <= half_width))
@@ -130,12 +147,9 @@ def furrow_metrics(y_centres, change, half_width, threshold):
         left = int(np.argmin(np.abs(y_centres)))
         right = left - 1
     else:
-        left = right = candidates[np.argmin(np.abs(y_centres[candidates]))]
-        while left > 0 and lowered[left - 1]:
-            left -= 1
-        while right < len(change) - 1 and lowered[right + 1]:
-            right += 1
-    furrow = -change[left:right + 1]
+        centre = candidates[np.argmin(np.abs(y_centres[candidates]))]
+        left, right = (run_edge(lowered, change < -deep, centre, step) for step in (-1, 1))
+    furrow = np.maximum(-change[left:right + 1], 0.0)
     return {"furrow_width_m": furrow.size * dy,
             "furrow_depth_m": float(furrow.max()) if furrow.size else 0.0,
             "furrow_area_m2": float(furrow.sum() * dy),
@@ -177,7 +191,7 @@ def furrow_stations(snap, scene):
     for k in range(len(x_edges) - 1):
         row = {"station": k + 1, "x_m": 0.5 * (x_edges[k] + x_edges[k + 1])}
         row.update(furrow_metrics(y_centres, after[k] - before[k], 0.5 * scene.blade_width,
-                                  SURFACE_DIAMETERS * scene.diameter))
+                                  SURFACE_DIAMETERS * scene.diameter, 0.5 * scene.blade_depth))
         row["disturbed_area_m2"] = disturbed_area(snap, scene, moved, x_edges[k], x_edges[k + 1])
         rows.append(row)
     return rows, y_centres, before, after

@@ -7,7 +7,7 @@ exact to rounding:
     soil stacked 4 d high on ridges 5 d to each side: furrow width, depth and
     area, ridge heights, disturbed area (equal to the trench's), moved volume
     (the trench's), throws (lateral 5 d, heave 4 d, forward 0); an untouched
-    bed has none of them;
+    bed has none of them; a clod in the trench does not split the furrow;
   - a bed whose surface rises 2 d over three cells ahead of the final cutting
     edge, and one stray particle beyond a gap: the rupture distance ends at the
     raised run, not at the stray particle;
@@ -101,10 +101,29 @@ def check_no_furrow():
     y_centres = (np.arange(NY) + 0.5) * D - 0.5 * NY * D
     change = np.zeros(NY)
     change[2], change[17] = D, 2 * D
-    metrics = soil_response.furrow_metrics(y_centres, change, 0.5 * SCENE.blade_width, 0.25 * D)
+    metrics = soil_response.furrow_metrics(y_centres, change, 0.5 * SCENE.blade_width, 0.25 * D,
+                                           0.5 * SCENE.blade_depth)
     decktest.require(metrics["furrow_width_m"] == 0 and metrics["ridge_left_m"] == D and
                      metrics["ridge_right_m"] == 2 * D,
                      "no furrow, ridges d (left) and 2 d (right) kept apart: %s" % metrics)
+
+
+def check_clod():
+    """A clod in the trench (2 cells) is spanned; a shallow dip beyond a one-cell
+    ridge and a deep one beyond 3 flat cells are not."""
+    y_centres = (np.arange(NY) + 0.5) * D - 0.5 * NY * D
+    change = np.zeros(NY)
+    change[list(TRENCH_COLUMNS)] = -4 * D
+    change[8:10] = 3 * D     # the clod, rising above the original surface
+    change[5], change[4] = 2 * D, -D   # a one-cell ridge on the left, a shallow dip beyond it
+    change[16] = -4 * D      # beyond the flat cells 13-15
+    metrics = soil_response.furrow_metrics(y_centres, change, 0.5 * SCENE.blade_width, 0.25 * D,
+                                           0.5 * SCENE.blade_depth)
+    expected = {"furrow_width_m": 6 * D, "furrow_depth_m": 4 * D, "furrow_area_m2": 4 * 4 * D * D,
+                "ridge_left_m": 2 * D, "ridge_right_m": 0.0}
+    decktest.require(all(math.isclose(metrics[name], value, abs_tol=1e-12) for name, value in expected.items()),
+                     "a 2-cell clod in a 6 d trench: width 6 d, depth 4 d, area of the 4 open cells; a shallow "
+                     "dip beyond a ridge and a deep one beyond 3 flat cells are no furrow (%s)" % metrics)
 
 
 def check_rupture():
@@ -214,6 +233,7 @@ def check_uee():
 def test():
     check_trench()
     check_no_furrow()
+    check_clod()
     check_rupture()
     check_bond_front()
     check_files()
