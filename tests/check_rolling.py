@@ -8,10 +8,14 @@ rolling torque. Closed forms, with F_n = kn*overlap, r_eff = r/2, relative rotat
   cdt:    the rolling torque is mu_r F_n r_eff from the first step
   epsd2:  a spring k_r = kt r_eff^2 winds up by k_r 2 omega dt per step, capped at mu_r F_n r_eff
   epsd, epsd3: once mobilised, mu_r F_n r_eff (before that a dashpot adds to the spring)
-always against the relative rotation, for both bond models, and the same on 1 and 2 ranks."""
+always against the relative rotation, for both bond models, and the same on 1 and 2 ranks.
+deck_inputs: the tillage decks refuse out-of-range rolling inputs and unknown rolling or
+bond-moment names."""
 import math
 import os
+import subprocess
 import sys
+import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import decktest  # noqa: E402
@@ -88,7 +92,33 @@ def check_model(model):
                          % (rolling, model, rolled[-1], ROLLING_LIMIT))
 
 
+def check_deck_inputs():
+    """The tillage decks' rolling and bond-moment inputs: out-of-range values stop the deck before
+    any particle exists, with the input and its range; the driver refuses unknown names."""
+    repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    examples = os.path.join(repo, "examples")
+    deck = os.path.join(examples, "coarse_soil", "soil.in")
+    for name, value, message in (
+            ("rollingFrictionCoefficient", "-0.1", "rollingFrictionCoefficient = -0.1 is outside its valid range [0, 1]"),
+            ("rollingViscousDamping", "1.5", "rollingViscousDamping = 1.5 is outside its valid range [0, 1]"),
+            ("rollingStiffnessFactor", "0.5", "rollingStiffnessFactor = 0.5 is outside its valid range (>= 1)")):
+        proc = subprocess.run([os.environ["SOIL_LAUNCHER"], "-in", deck, "-log", "none", "-var", "examplesDir",
+                               examples, "-var", name, value], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              encoding="utf-8", errors="replace", timeout=120, cwd=tempfile.gettempdir())
+        decktest.require("ERROR: " + message in proc.stdout, "deck by hand: %s %s stops with '%s'" % (name, value, message))
+    for name, value in (("rollingFriction", "epsd9"), ("bondBending", "yes"), ("bondTwisting", "1")):
+        proc = subprocess.run([sys.executable, os.path.join(examples, "run_tillage.py"), "--soil", "coarse",
+                               "--var", name, value], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              encoding="utf-8", errors="replace", timeout=120)
+        decktest.require(proc.returncode == 2 and "--var %s %s: valid values are" % (name, value) in proc.stdout,
+                         "driver: --var %s %s refused with the valid values (exit %d)" % (name, value, proc.returncode))
+
+
+SUBTESTS = {"parallel_bond": lambda: check_model("parallel_bond"),
+            "parallel_bond/soil": lambda: check_model("parallel_bond/soil"),
+            "deck_inputs": check_deck_inputs}
+
 if __name__ == "__main__":
-    if len(sys.argv) != 2 or sys.argv[1] not in ("parallel_bond", "parallel_bond/soil"):
-        sys.exit("usage: check_rolling.py parallel_bond|parallel_bond/soil")
-    decktest.main(lambda: check_model(sys.argv[1]))
+    if len(sys.argv) != 2 or sys.argv[1] not in SUBTESTS:
+        sys.exit("usage: check_rolling.py " + "|".join(SUBTESTS))
+    decktest.main(SUBTESTS[sys.argv[1]])

@@ -1,17 +1,20 @@
 #!/bin/bash
 # SPDX-License-Identifier: GPL-2.0-or-later
-# The cost of every optional effect, as the ratio of LIGGGHTS loop times with and
+# The cost of every optional effect, as the ratio of run times with and
 # without it (tests/README.md, "Benchmarks"). Two scenes, the other settings at the
 # tillage decks' defaults (bending and twisting on, tension_cutoff, local damping,
 # broken-bond log, no rolling resistance, no VTK):
-#   bed  tests/benchmarks/effects_bed.in on 1 rank: a bonded block sheared under gravity
+#   bed  tests/benchmarks/effects_bed.in on 1 rank: a bonded block sheared under gravity; the
+#        CPU time (user + system, /usr/bin/time) of each run less that of a run without time
+#        steps, which on a loaded machine varies far less than the wall-clock loop time
 #   cut  the reduced tillage cut (examples/run_tillage.py --reduced) on 2 ranks, cut stage
 #        only: the effects that leave the settled bin alone (VTK, active zone)
 # Each configuration runs once per round, rounds interleaved, so that a change of the
-# machine's load falls on all alike; the table gives medians and the spread of the
-# per-round ratios.
+# machine's load falls on all alike; the table gives the ratio of the fastest runs,
+# the median of the per-round ratios and their spread.
 #
-#   tests/benchmarks/effects.sh [BUILD_DIR]          (default build/; ROUNDS=3, SCENES="bed cut")
+#   tests/benchmarks/effects.sh [BUILD_DIR]          (default build/; ROUNDS=5, CUT_ROUNDS=3,
+#                                                    SCENES="bed cut")
 #   tests/benchmarks/effects.sh --draught [BUILD_DIR] the coarse deck with each effect toggled,
 #                                                    2 ranks: steady draughts (long: minutes each)
 set -euo pipefail
@@ -23,7 +26,8 @@ if [ "${1:-}" = "--draught" ]; then
   shift
 fi
 build=$(cd "${1:-$repo/build}" && pwd)
-rounds=${ROUNDS:-3}
+rounds=${ROUNDS:-5}
+cut_rounds=${CUT_ROUNDS:-3}  # the cut scene in the first rounds only: its runs are long
 scenes=${SCENES:-bed cut}
 launcher=$build/liggghts-soil
 for tool in "$launcher" "$build/src_extension/tools/soil-blade" "$build/calibration/soil-uee"; do
@@ -36,6 +40,7 @@ echo "effects.sh: $mode, working in $work; load at start: $(uptime)"
 
 # name | effect | the -var settings that differ from the reference (';' between words)
 bed_configurations=(
+  "setup|the run without time steps (subtracted)|benchmarkSteps;0"
   "reference|-|"
   "reference_again|noise: the reference against itself|"
   "bending_off|bending moments|bending;off"
@@ -66,13 +71,11 @@ draught_configurations=(
   "twisting_off|twisting moments|bondTwisting;off"
   "mohr_coulomb|Mohr-Coulomb strength rule|bondStrengthRule;mohr_coulomb"
   "rolling_epsd2|rolling resistance epsd2|rollingFriction;epsd2"
-  "vtk|VTK of particles and blade|vtk;1"
 )
 # The active zone, when the decks have it (fix active_zone/mesh, -var activeZone 0|1).
 if grep -q "^variable activeZone " "$repo"/examples/common/*.in; then
-  zone=("active_zone_off|active zone|activeZone;0" "active_zone_on|active zone|activeZone;1")
-  cut_configurations+=("${zone[@]}")
-  draught_configurations+=("${zone[@]}")
+  cut_configurations+=("active_zone_off|active zone|activeZone;0" "active_zone_on|active zone|activeZone;1")
+  draught_configurations+=("active_zone_off|active zone|activeZone;0")
 fi
 
 # Fills the array `settings` from a configuration's ';'-separated field.
@@ -93,10 +96,11 @@ run_bed() {  # name round settings...
   for ((k = 0; k < ${#overrides[@]}; k += 2)); do
     args+=(-var "${overrides[k]}" "${overrides[k + 1]}")
   done
-  (cd "$dir" && "$launcher" -in "$repo/tests/benchmarks/effects_bed.in" -log none "${args[@]}" > screen.txt 2>&1) ||
+  (cd "$dir" && /usr/bin/time -f "cpu %U %S" -o cpu.txt \
+     "$launcher" -in "$repo/tests/benchmarks/effects_bed.in" -log none "${args[@]}" > screen.txt 2>&1) ||
     { echo "effects.sh: bed $name failed, see $dir/screen.txt" >&2; tail -5 "$dir/screen.txt" >&2; exit 1; }
   local seconds
-  seconds=$(awk '/^Loop time of/ {t = $4} END {print t}' "$dir/screen.txt")
+  seconds=$(awk '/^cpu/ {print $2 + $3}' "$dir/cpu.txt")
   printf 'bed\t%s\t%s\t%s\n' "$name" "$round" "$seconds" >> "$results"
   rm -rf "$dir/vtk"
 }
@@ -124,7 +128,9 @@ EOF
 if [ "$mode" = costs ]; then
   for ((round = 1; round <= rounds; round++)); do
     for scene in $scenes; do
-      if [ "$scene" = bed ]; then
+      if [ "$scene" = cut ] && ((round > cut_rounds)); then
+        continue
+      elif [ "$scene" = bed ]; then
         for configuration in "${bed_configurations[@]}"; do
           IFS='|' read -r name effect fields <<< "$configuration"
           split_settings "$fields"
@@ -179,6 +185,12 @@ pairs = [
 times = {}
 for row in rows:
     times.setdefault((row[0], row[1]), {})[int(row[2])] = [float(v) for v in row[3:]]
+# Bed: CPU seconds of the time steps alone, the same round's setup-only run subtracted.
+setup = times.pop(("bed", "setup"), {})
+for (scene, name), values in times.items():
+    if scene == "bed":
+        for r in values:
+            values[r][0] -= setup[r][0]
 if sys.argv[2] == "draught":
     reference = times[("coarse", "reference")][1]
     print("\n| configuration | cut loop time (s) | ratio to reference | steady draught (N) | std (N) | change (N) |")
@@ -188,17 +200,20 @@ if sys.argv[2] == "draught":
         print("| %s | %.1f | %.3f | %.1f | %.1f | %+.1f |" % (name, loop, loop / reference[0], draught, std,
                                                           draught - reference[1]))
     sys.exit(0)
-print("\n| scene | effect | loop time with / without (s, medians) | ratio (median of rounds) | per-round ratios |")
-print("|---|---|---|---|---|")
+print("\nbed: CPU time of the time steps (s); cut: LIGGGHTS loop time of the cut (s, wall clock)")
+# Load only ever slows a run down, so the fastest of the rounds is the best estimate of the work;
+# the per-round ratios show the spread.
+print("\n| scene | effect | fastest with / without (s) | ratio of the fastest | median of per-round ratios | per-round ratios |")
+print("|---|---|---|---|---|---|")
 for scene in ("bed", "cut"):
     for effect, on, off in pairs:
         if (scene, on) not in times or (scene, off) not in times:
             continue
         with_, without = times[(scene, on)], times[(scene, off)]
         ratios = [with_[r][0] / without[r][0] for r in sorted(with_) if r in without]
-        print("| %s | %s | %.2f / %.2f | %.3f | %s |" % (
-            scene, effect, statistics.median(v[0] for v in with_.values()),
-            statistics.median(v[0] for v in without.values()), statistics.median(ratios),
-            " ".join("%.3f" % r for r in ratios)))
+        fastest_with, fastest_without = min(v[0] for v in with_.values()), min(v[0] for v in without.values())
+        print("| %s | %s | %.2f / %.2f | %.3f | %.3f | %s |" % (
+            scene, effect, fastest_with, fastest_without, fastest_with / fastest_without,
+            statistics.median(ratios), " ".join("%.2f" % r for r in ratios)))
 EOF
-echo "effects.sh: raw loop times in $results"
+echo "effects.sh: raw times in $results"
