@@ -228,10 +228,10 @@ def bond_failure_front(broken_csv, scene, interval_s):
     ahead of the blade while it travels (m); (nan, nan) without such breaks."""
     with open(broken_csv) as handle:
         rows = list(csv.DictReader(handle))
-    if len(rows) < 2:
-        return float("nan"), float("nan")
     step, seconds, x, y, z = (np.array([float(row[name]) for row in rows])
                               for name in ("step", "time_s", "x_m", "y_m", "z_m"))
+    if len(rows) < 2 or step[-1] == step[0]:
+        return float("nan"), float("nan")
     # The fix's clock runs since the bin's settling; its rate gives the time step.
     dt = (seconds[-1] - seconds[0]) / (step[-1] - step[0])
     edge = scene.start_edge_x + scene.blade_speed * step * dt
