@@ -179,10 +179,6 @@ def model_inputs(args, scene):
     """Deck variables shared by both stages and the derived numbers the driver needs."""
     phi = math.radians(args.soil_friction_angle)
     c = args.soil_cohesion
-    if args.strength_rule == "cohesion":
-        normal_strength = c
-    else:
-        normal_strength = args.soil_tensile_strength or c / math.tan(phi)
     d = scene["particle_diameter"]
     r_min, r_max = 0.5 * d * (1 - SIZE_SPREAD), 0.5 * d * (1 + SIZE_SPREAD)
     kn = 0.5 * args.ball_normal_stiffness  # two equal balls in series (brief 3)
@@ -203,11 +199,9 @@ def model_inputs(args, scene):
     critical = 1 / math.sqrt(max(normal_sq, twist_sq, shear_sq + bending_sq))
     time_step = TIME_STEP_FRACTION * critical
 
-    # The model widens the neighbour reach to the bonding gap plus the largest intact
-    # stretch (sigma_c / k_n) and asks for a skin that covers it; 10% more plus a margin
-    # for the particles' own motion.
-    reach_excess = args.bond_gap + normal_strength / kb / (2 * r_min)
-    skin = 1.1 * (1.2 * reach_excess + 1e-3) * 2 * r_max + 0.05 * d
+    # Room for the particles' own motion between list builds: the bond model widens the
+    # pairs' contact distance itself and guards its bonds at run time.
+    skin = 0.2 * 2 * r_max
 
     tensile = ("print 'bond tensile strength from the strength rule'" if args.soil_tensile_strength is None
                else "fix soilTensile all property/global soilTensileStrength peratomtypepair 2 "
