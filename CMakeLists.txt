@@ -72,7 +72,12 @@ target_link_libraries(liggghts_soil PUBLIC "${LIGGGHTS_LIBRARY}" MPI::MPI_CXX ${
 # The library exports ~15k symbols, template instances among them; ours must
 # not interpose them. C++11 because the same sources build inside LIGGGHTS.
 set(SOIL_PLUGIN_COMPILE_OPTIONS -fvisibility=hidden -fvisibility-inlines-hidden -Wall)
-target_compile_options(liggghts_soil PRIVATE ${SOIL_PLUGIN_COMPILE_OPTIONS})
+# g++'s pairwise (SLP) vectoriser packs the bond kernel's 3-vectors into shuffles that cost more
+# than they save: 7 % faster without (soil-kernel-benchmark). Results are the same bits either way.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(SOIL_KERNEL_COMPILE_OPTIONS -fno-tree-slp-vectorize)
+endif()
+target_compile_options(liggghts_soil PRIVATE ${SOIL_PLUGIN_COMPILE_OPTIONS} ${SOIL_KERNEL_COMPILE_OPTIONS})
 set_target_properties(liggghts_soil PROPERTIES CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON
   INSTALL_RPATH "$ORIGIN")
 
@@ -91,6 +96,12 @@ set_target_properties(liggghts_soil_preload PROPERTIES CXX_STANDARD 11 INSTALL_R
 install(TARGETS liggghts_soil liggghts_soil_preload LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS liggghts-soil RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/liggghts-soil/examples)
+
+# The bond kernel alone, for its cost (tests/README.md, "Benchmarks"): not a test.
+add_executable(soil-kernel-benchmark tests/benchmarks/kernel_benchmark.cpp)
+target_include_directories(soil-kernel-benchmark PRIVATE "${SOIL_EXTENSION_DIR}")
+target_compile_options(soil-kernel-benchmark PRIVATE ${SOIL_KERNEL_COMPILE_OPTIONS})
+set_target_properties(soil-kernel-benchmark PROPERTIES CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON)
 
 # --- tools, calibration, the source overlay ---------------------------------
 add_subdirectory(src_extension/tools)

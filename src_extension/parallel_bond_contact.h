@@ -417,26 +417,31 @@ class ParallelBondCohesion : public CohesionModelBase {
   void advancePendingBonds()
   {
     PairGran *pair = static_cast<PairGran *>(force->pair);
+    // Loop invariants in locals: the stores into double arrays below may alias double members.
+    double **x = atom->x, **v = atom->v, **omega = atom->omega, *radius = atom->radius;
     double **f = atom->f, **torque = atom->torque;
     const int nlocal = atom->nlocal;
+    const double dt = stepTime, guardSq = reachGuardSq;
+    const soilbond::BondParameters *typePairs = &parameters[0];
+    const int typeStride = ntypes + 1;
     for (size_t k = 0; k < pendingBonds.size(); k++) {
       const PendingBond &bond = pendingBonds[k];
-      const soilbond::ParticleKinematics kinematicsA = kinematics(bond.a);
-      const soilbond::ParticleKinematics kinematicsB = kinematics(bond.b);
-      const soilbond::BondParameters &params = pairParameters(bond.itype, bond.jtype);
+      const int a = bond.a, b = bond.b;
+      const soilbond::ParticleKinematics kinematicsA = {x[a], v[a], omega[a], radius[a]};
+      const soilbond::ParticleKinematics kinematicsB = {x[b], v[b], omega[b], radius[b]};
+      const soilbond::BondParameters &params = typePairs[bond.itype * typeStride + bond.jtype];
       const soilbond::BondGeometry geometry = soilbond::makeBondGeometry(
           params.bondRadiusMultiplier, kinematicsA.radius, kinematicsB.radius);
       soilbond::BondState state = soilbond::BondState::fromHistory(bond.history);
       soilbond::BondLoads loads = soilbond::advanceBond<kBending, kTwisting>(
-          state, params, geometry, stepTime, kinematicsA, kinematicsB);
+          state, params, geometry, dt, kinematicsA, kinematicsB);
       if (loads.nonFinite) failNonFinite(kinematicsA, kinematicsB, bond.a, bond.b);
       // After the kernel: a bond it broke in tension never meets the guard.
       const double radiusSum = kinematicsA.radius + kinematicsB.radius;
       double delta[3];
       for (int d = 0; d < 3; d++) delta[d] = kinematicsA.position[d] - kinematicsB.position[d];
       const double distanceSq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
-      if (loads.breakMode == soilbond::BreakMode::None &&
-          distanceSq > reachGuardSq * radiusSum * radiusSum)
+      if (loads.breakMode == soilbond::BreakMode::None && distanceSq > guardSq * radiusSum * radiusSum)
         breakOrStopAtReach(distanceSq, radiusSum, geometry, state, loads, bond.a, bond.b);
       state.toHistory(bond.history);
 
@@ -448,26 +453,26 @@ class ParallelBondCohesion : public CohesionModelBase {
       if (bondFix) bondFix->countIntactBond(bond.a, bond.b);
       if (!applyForces) continue;
       // newton off: each rank adds the pair's forces to its own atoms only.
-      if (bond.a < nlocal) {
-        const double relax = pair->relax(bond.a);
-        f[bond.a][0] += relax * loads.forceOnA.x;
-        f[bond.a][1] += relax * loads.forceOnA.y;
-        f[bond.a][2] += relax * loads.forceOnA.z;
-        torque[bond.a][0] += relax * loads.torqueOnA.x;
-        torque[bond.a][1] += relax * loads.torqueOnA.y;
-        torque[bond.a][2] += relax * loads.torqueOnA.z;
+      if (a < nlocal) {
+        const double relax = pair->relax(a);
+        f[a][0] += relax * loads.forceOnA.x;
+        f[a][1] += relax * loads.forceOnA.y;
+        f[a][2] += relax * loads.forceOnA.z;
+        torque[a][0] += relax * loads.torqueOnA.x;
+        torque[a][1] += relax * loads.torqueOnA.y;
+        torque[a][2] += relax * loads.torqueOnA.z;
       }
-      if (bond.b < nlocal) {
-        const double relax = pair->relax(bond.b);
-        f[bond.b][0] -= relax * loads.forceOnA.x;
-        f[bond.b][1] -= relax * loads.forceOnA.y;
-        f[bond.b][2] -= relax * loads.forceOnA.z;
-        torque[bond.b][0] += relax * loads.torqueOnB.x;
-        torque[bond.b][1] += relax * loads.torqueOnB.y;
-        torque[bond.b][2] += relax * loads.torqueOnB.z;
+      if (b < nlocal) {
+        const double relax = pair->relax(b);
+        f[b][0] -= relax * loads.forceOnA.x;
+        f[b][1] -= relax * loads.forceOnA.y;
+        f[b][2] -= relax * loads.forceOnA.z;
+        torque[b][0] += relax * loads.torqueOnB.x;
+        torque[b][1] += relax * loads.torqueOnB.y;
+        torque[b][2] += relax * loads.torqueOnB.z;
       }
       if (pair->evflag)
-        pair->ev_tally_xyz(bond.a, bond.b, nlocal, 0, 0.0, 0.0, loads.forceOnA.x, loads.forceOnA.y,
+        pair->ev_tally_xyz(a, b, nlocal, 0, 0.0, 0.0, loads.forceOnA.x, loads.forceOnA.y,
                            loads.forceOnA.z, delta[0], delta[1], delta[2]);
     }
   }
