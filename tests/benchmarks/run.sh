@@ -18,4 +18,5 @@ if [[ ! -f "$bed" ]]; then
       -var bedData "$bed.tmp" -log none > bed_make.log) && mv "$bed.tmp" "$bed"
 fi
 exec /usr/bin/python3 "$root/tests/benchmarks/run_benchmarks.py" --launcher "$build/liggghts-soil" \
-  --bed-data "$bed" --cut-cache "$build/benchmarks/bins" --csv "$build/benchmarks/benchmarks.csv" "$@"
+  --kernel-benchmark "$build/soil-kernel-benchmark" --bed-data "$bed" --cut-cache "$build/benchmarks/bins" \
+  --csv "$build/benchmarks/benchmarks.csv" "$@"

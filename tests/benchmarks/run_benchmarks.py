@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Cost of the parallel bond and of the tillage cut, measured in interleaved rounds.
 
-    python3 tests/benchmarks/run_benchmarks.py [--rounds 3] [--steps 1000] [--only block,bed,cut,weak]
+    python3 tests/benchmarks/run_benchmarks.py [--rounds 3] [--steps 1000] [--only kernel,block,bed,cut,weak]
         [--launcher build/liggghts-soil] [--stock /usr/bin/liggghts] [--bed-data FILE] [--csv FILE]
 
 Every configuration runs once per round, all of them in turn, so a drift of the
@@ -82,9 +82,23 @@ def run_cut(args, ranks, workdir, variables=()):
             "rate": loops["particle_steps_per_s_per_rank"]}
 
 
+def run_kernel(args, workdir):
+    """The bond kernel alone (soil-kernel-benchmark): ns per bond and step, fastest of 3."""
+    proc = subprocess.run([args.kernel_benchmark, "3"], cwd=workdir, stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, encoding="utf-8")
+    match = re.search(r"^fastest: (\S+) ns per bond and step", proc.stdout, re.M)
+    if proc.returncode != 0 or not match:
+        sys.exit("run_benchmarks.py: %s failed:\n%s" % (args.kernel_benchmark, proc.stdout))
+    nanoseconds = float(match.group(1))
+    return {"loop_s": nanoseconds * 1e-9, "ranks": 1, "steps": 1, "atoms": 0, "bonds": 1.0,
+            "kernel_ns": nanoseconds}
+
+
 def configurations(args):
     """(scene, label, runner) for every configuration asked for."""
     chosen = []
+    if "kernel" in args.only:
+        chosen.append(("kernel", "bond kernel alone", lambda workdir: run_kernel(args, workdir)))
     for scene in ("block", "bed"):
         if scene in args.only:
             for label, entry, cohesion, bonded in DECK_CONFIGURATIONS:
@@ -119,11 +133,13 @@ def summarise(samples):
         unbonded = by_key.get((row["scene"], "unbonded"))
         row["ratio_to_stock"] = row["median_loop_s"] / stock["median_loop_s"] if stock else float("nan")
         row["ns_per_bond_step"] = float("nan")
-        if row["bonds"] > 0 and unbonded:
+        if row["scene"] == "kernel":
+            row["ns_per_bond_step"] = row["median_loop_s"] * 1e9
+        elif row["bonds"] > 0 and unbonded:
             row["ns_per_bond_step"] = ((row["median_loop_s"] - unbonded["median_loop_s"]) /
                                        (row["bonds"] * row["steps"]) * 1e9)
         row["particle_steps_per_s_per_rank"] = (row["atoms"] * row["steps"] / row["median_loop_s"] /
-                                                row["ranks"])
+                                                row["ranks"]) if row["atoms"] else float("nan")
     one_rank = by_key.get(("cut", "coarse cut, 1 rank"))
     two_ranks = by_key.get(("cut", "coarse cut, 2 ranks"))
     if one_rank and two_ranks:
@@ -154,8 +170,10 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds (>= 1, default 3)")
     parser.add_argument("--steps", type=int, default=1000, help="timed steps of the block and bed (default 1000)")
-    parser.add_argument("--only", default="block,bed,cut",
-                        help="comma-separated scenes: block, bed, cut, weak (default block,bed,cut)")
+    parser.add_argument("--only", default="kernel,block,bed,cut",
+                        help="comma-separated scenes: kernel, block, bed, cut, weak "
+                             "(default kernel,block,bed,cut)")
+    parser.add_argument("--kernel-benchmark", default=os.path.join(REPO, "build", "soil-kernel-benchmark"))
     parser.add_argument("--launcher", default=os.path.join(REPO, "build", "liggghts-soil"))
     parser.add_argument("--stock", default="/usr/bin/liggghts", help="Debian's LIGGGHTS")
     parser.add_argument("--bed-data", default=os.path.join(REPO, "build", "benchmarks", "bed.data"))
@@ -163,8 +181,8 @@ def main(argv=None):
     parser.add_argument("--csv", default=os.path.join(REPO, "build", "benchmarks", "benchmarks.csv"))
     args = parser.parse_args(argv)
     args.only = set(args.only.split(","))
-    if args.rounds < 1 or args.steps < 1 or not args.only <= {"block", "bed", "cut", "weak"}:
-        parser.error("--rounds and --steps must be >= 1, --only a list of block, bed, cut, weak")
+    if args.rounds < 1 or args.steps < 1 or not args.only <= {"kernel", "block", "bed", "cut", "weak"}:
+        parser.error("--rounds and --steps must be >= 1, --only a list of kernel, block, bed, cut, weak")
     if "bed" in args.only and not os.path.exists(args.bed_data):
         parser.error("no bed data file %s: make it with bed_make.in (run.sh does)" % args.bed_data)
     load = open("/proc/loadavg").read().split()[:3]
@@ -175,8 +193,10 @@ def main(argv=None):
         for scene, label, runner in chosen:
             result = runner(workdir)
             samples.setdefault((scene, label), []).append(result)
-            print("round %d/%d  %-6s %-34s %8.3f s" % (round_index + 1, args.rounds, scene, label,
-                                                       result["loop_s"]), flush=True)
+            figure = ("%8.1f ns per bond-step" % result["kernel_ns"] if "kernel_ns" in result
+                      else "%8.3f s" % result["loop_s"])
+            print("round %d/%d  %-6s %-34s %s" % (round_index + 1, args.rounds, scene, label, figure),
+                  flush=True)
     rows = summarise(samples)
     print_table(rows, " ".join(load))
     os.makedirs(os.path.dirname(os.path.abspath(args.csv)), exist_ok=True)
