@@ -3,8 +3,10 @@
 
 #include <mpi.h>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "atom.h"
 #include "comm.h"
@@ -45,10 +47,9 @@ double parseNumber(Error *error, const char *keyword, const char *text)
 FixParallelBondCreate::FixParallelBondCreate(LAMMPS *lmp, int narg, char **arg)
   : Fix(lmp, narg, arg), gapFraction(0.0), creationDone(false), creationPass(false),
     dormantGroupBit(0), logging(false), modelParameters(NULL), modelTypes(0), forcePasses(0),
-    totalsPass(-1), restartTimeOffset(0.0), restartTime(-1.0), intactBondCount(NULL),
-    brokenBondLog(NULL)
+    totalsPass(-1), logRowsKept(-1), restartTimeOffset(0.0), restartTime(-1.0),
+    intactBondCount(NULL), brokenBondLog(NULL)
 {
-  const char *logPath = NULL;
   for (int iarg = 3; iarg < narg; iarg += 2) {
     if (iarg + 1 >= narg)
       error->all(FLERR, "Illegal fix parallel_bond/create command: keyword without value "
@@ -85,17 +86,8 @@ FixParallelBondCreate::FixParallelBondCreate(LAMMPS *lmp, int narg, char **arg)
   atom->add_callback(0);
   std::fill(intactBondCount, intactBondCount + atom->nmax, 0.0);
 
-  logging = logPath != NULL;
-  if (logPath && comm->me == 0) {
-    brokenBondLog = fopen(logPath, "w");
-    if (!brokenBondLog) {
-      char message[512];
-      snprintf(message, sizeof(message), "fix parallel_bond/create: cannot open log file %s",
-               logPath);
-      error->one(FLERR, message);
-    }
-    fprintf(brokenBondLog, "step,time_s,atomA,atomB,x_m,y_m,z_m,mode,sigma_max_Pa,tau_max_Pa\n");
-  }
+  // Opened at the first init(): read_restart's state (restart()) arrives after the constructor.
+  logging = !logPath.empty();
 }
 
 FixParallelBondCreate::~FixParallelBondCreate()
@@ -107,7 +99,7 @@ FixParallelBondCreate::~FixParallelBondCreate()
 
 int FixParallelBondCreate::setmask()
 {
-  return PRE_FORCE | END_OF_STEP;
+  return POST_INTEGRATE | PRE_FORCE | END_OF_STEP;
 }
 
 void FixParallelBondCreate::init()
@@ -119,6 +111,48 @@ void FixParallelBondCreate::init()
                       "'cohesion parallel_bond' or 'cohesion parallel_bond/soil'");
   if (modify->n_fixes_style("parallel_bond/create") > 1)
     error->all(FLERR, "Only one fix parallel_bond/create may be defined");
+  if (logging && comm->me == 0 && !brokenBondLog) openBrokenBondLog();
+}
+
+// A run continued from a restart file keeps the rows the log held when that file was written
+// (its broken count: write_restart writes the log first) and drops those a run that went on
+// wrote after it, so the log reads as that of one uninterrupted run. Otherwise a new log.
+void FixParallelBondCreate::openBrokenBondLog()
+{
+  std::vector<std::string> kept;
+  if (logRowsKept > 0) {
+    if (FILE *previous = fopen(logPath.c_str(), "r")) {
+      std::string line;
+      long rows = -1;  // the header line comes first
+      int c;
+      while (rows < logRowsKept && (c = fgetc(previous)) != EOF) {
+        line += static_cast<char>(c);
+        if (c != '\n') continue;
+        if (rows >= 0) kept.push_back(line);
+        rows++;
+        line.clear();
+      }
+      fclose(previous);
+    }
+    if (static_cast<long>(kept.size()) < logRowsKept) {
+      char message[512];
+      snprintf(message, sizeof(message),
+               "fix parallel_bond/create: log file %s holds %ld of the %ld breaks before the "
+               "restart; the log continues without the others",
+               logPath.c_str(), static_cast<long>(kept.size()), logRowsKept);
+      error->warning(FLERR, message);
+    }
+  }
+  brokenBondLog = fopen(logPath.c_str(), "w");
+  if (!brokenBondLog) {
+    char message[512];
+    snprintf(message, sizeof(message), "fix parallel_bond/create: cannot open log file %s",
+             logPath.c_str());
+    error->one(FLERR, message);
+  }
+  fprintf(brokenBondLog, "step,time_s,atomA,atomB,x_m,y_m,z_m,mode,sigma_max_Pa,tau_max_Pa\n");
+  for (size_t k = 0; k < kept.size(); k++) fputs(kept[k].c_str(), brokenBondLog);
+  fflush(brokenBondLog);
 }
 
 void FixParallelBondCreate::setup_pre_force(int)
@@ -138,10 +172,40 @@ void FixParallelBondCreate::setup(int)
   writeBrokenBondLog();
 }
 
+void FixParallelBondCreate::post_integrate()
+{
+  checkFiniteMotion();
+}
+
 void FixParallelBondCreate::end_of_step()
 {
   dormantGroupBit = 0;
   if (update->ntimestep % kLogGatherInterval == 0) writeBrokenBondLog();
+}
+
+// A non-finite force from any fix (post_force, after the bonds) makes the position non-finite
+// in the next initial_integrate, and the atom would be dropped at the neighbour-list build that
+// follows, before its bonds could see it: so check between the two.
+void FixParallelBondCreate::checkFiniteMotion() const
+{
+  double **motion[5] = {atom->x, atom->v, atom->omega, atom->f, atom->torque};
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    bool finite = true;
+    for (int q = 0; q < 5; q++)
+      for (int d = 0; d < 3; d++) finite = finite && std::isfinite(motion[q][i][d]);
+    if (finite) continue;
+    char message[512];
+    snprintf(message, sizeof(message),
+             "fix parallel_bond/create: non-finite position, velocity, spin, force or torque of "
+             "atom %d at "
+             "step " BIGINT_FORMAT ": the run is unstable (time step, stiffness, or a force or "
+             "input that produced NaN or inf)",
+             atom->tag[i], update->ntimestep);
+    error->one(FLERR, message);
+  }
 }
 
 void FixParallelBondCreate::post_run()
@@ -288,6 +352,7 @@ void FixParallelBondCreate::restart(char *buffer)
   for (int k = 0; k < counts; k++) restartedCounts[k] = comm->me == 0 ? state[k] : 0.0;
   creationDone = state[counts] != 0.0;
   restartTime = state[counts + 1];
+  logRowsKept = static_cast<long>(state[BROKEN]);
 }
 
 void FixParallelBondCreate::grow_arrays(int nmax)

@@ -13,6 +13,7 @@ FixStyle(parallel_bond/create,FixParallelBondCreate)
 #define SOIL_FIX_PARALLEL_BOND_CREATE_H
 
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "atom.h"
@@ -33,6 +34,7 @@ class FixParallelBondCreate : public Fix {
   void init();
   void setup_pre_force(int);
   void setup(int);
+  void post_integrate();
   void end_of_step();
   void post_run();
   double compute_vector(int);
@@ -81,6 +83,8 @@ class FixParallelBondCreate : public Fix {
     double maxNormalStress, maxShearStress;
   };
   void writeBrokenBondLog();
+  void openBrokenBondLog();
+  void checkFiniteMotion() const;
   double currentTime() const;          // simulated time (s), across restarts
   const double *globalCounts();        // COUNT_SIZE totals over all ranks, once per force pass
 
@@ -93,6 +97,8 @@ class FixParallelBondCreate : public Fix {
   int modelTypes;
   long forcePasses;        // force computations so far: when the cached totals are stale
   long totalsPass;         // the pass the cached totals belong to (-1: none)
+  std::string logPath;     // the broken-bond log file
+  long logRowsKept;        // rows of the existing log a restarted run keeps; -1: a new log
   double totals[COUNT_SIZE];
   double localCounts[COUNT_SIZE];
   double restartedCounts[COUNT_SIZE];  // totals carried over from a restart file

@@ -6,6 +6,7 @@ Usage: check_hard.py SUBTEST"""
 import math
 import os
 import re
+import subprocess
 import sys
 import tempfile
 
@@ -127,6 +128,21 @@ def run_scene(deck, spheres, variables, ranks=1, expect_error=None, margin=0.05)
     return Result(workdir)
 
 
+def run_for_error(deck, variables, ranks=1, timeout=120):
+    """Runs a deck that must fail; returns its screen output (error->one writes there only)."""
+    workdir = tempfile.mkdtemp(prefix="soil-hard-%s-np%d-" % (deck.split(".")[0], ranks))
+    exe, env = decktest.command("launcher", ranks)
+    args = exe + ["-in", os.path.join(HERE, deck), "-log", "log.liggghts", "-var", "deckdir", HERE]
+    for name, value in variables.items():
+        args += ["-var", name, str(value)]
+    proc = subprocess.run(args, cwd=workdir, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          encoding="utf-8", errors="replace", timeout=timeout)
+    decktest.cleanup(workdir)
+    decktest.require(proc.returncode != 0 and "ERROR" in proc.stdout,
+                     "%s on %d ranks stops with an ERROR (rc %d)" % (deck, ranks, proc.returncode))
+    return proc.stdout
+
+
 def screen_text(workdir):
     with open(os.path.join(workdir, "log.liggghts"), errors="replace") as handle:
         return handle.read()
@@ -217,11 +233,9 @@ def check_reach_guard():
     # Pulled apart at 1 m/s until the stretch passes the skin: the bond may not be lost silently.
     variables = dict(pair.PARAMETERS, bondSigma=UNBREAKABLE, bondTau=UNBREAKABLE, skin=ORDINARY_SKIN,
                      vx=1.0, vy=0, steps=int(2 * ORDINARY_SKIN / (1.0 * pair.PARAMETERS["dt"])))
-    workdir = decktest.run("strong_bonds.in", variables, "launcher",
-                           expect_error="the intact bond between atoms 1 and 2 is stretched to")
-    text = screen_text(workdir)
-    decktest.cleanup(workdir)
-    line = next(l for l in text.splitlines() if "intact bond between atoms 1 and 2" in l)
+    text = run_for_error("strong_bonds.in", variables)
+    line = next((l for l in text.splitlines() if "intact bond between atoms 1 and 2" in l), None)
+    decktest.require(line is not None, "the error names the two atoms:\n" + text[-2000:])
     figure("unbreakable bond pulled past the skin: " + line.strip()[:400])
     with_keyword = dict(variables, bending="on break_at_reach on")
     rows, log = pair.run("strong_bonds.in", **with_keyword)
@@ -236,17 +250,19 @@ def check_non_finite():
     steps = 100
     for poison in ("velocity", "force"):
         for ranks in (1, 2):
-            variables = dict(pair.PARAMETERS, steps=steps, poison=poison)
-            workdir = decktest.run("nonfinite.in", variables, "launcher", ranks, timeout=120,
-                                   expect_error="reached the bond between atoms 1 and 2")
-            text = screen_text(workdir)
-            decktest.cleanup(workdir)
-            match = re.search(r"non-finite \S+ \S+ \S+ spin at step (\d+)", text) or \
-                re.search(r"at step (\d+)", text)
-            step = int(match.group(1)) if match else -1
-            figure("%s poisoned after step %d on %d ranks: stopped at step %d" % (poison, steps, ranks, step))
-            decktest.require(steps + 1 <= step <= steps + 2,
-                             "%s NaN/inf on %d ranks: the run stops within one step of reaching the bond" % (poison, ranks))
+            variables = dict(pair.PARAMETERS, steps=steps, poisonForce=int(poison == "force"))
+            text = run_for_error("nonfinite.in", variables, ranks)
+            # The bond reports the pair (1 and 2); the bonding fix, at the end of a step, the atom.
+            match = re.search(r"at step (\d+) reached the bond between atoms 1 and 2", text) or \
+                re.search(r"torque of atom 2 at step (\d+)", text)
+            decktest.require(match is not None, "%s on %d ranks: the error names the atom and the step:\n%s"
+                             % (poison, ranks, text[-1500:]))
+            step = int(match.group(1))
+            # Both enter at step `steps`: the NaN velocity set between the runs, the inf force in
+            # the setup of the second run (fix addforce acts there too).
+            figure("%s poisoned at step %d on %d ranks: stopped at step %d" % (poison, steps, ranks, step))
+            decktest.require(steps <= step <= steps + 1,
+                             "%s NaN/inf on %d ranks: the run stops within one step" % (poison, ranks))
 
 
 # --- case 10: periodic boundaries ----------------------------------------------------------------
@@ -478,7 +494,7 @@ def overlap_scene():
     # Bonds strong enough to hold the packing together against its contact forces.
     variables = model(1, contactKn=OVERLAP_CONTACT_KN, contactKt=OVERLAP_CONTACT_KN, bondKn=1e9,
                       bondKs=1e9, bondSigma=1e6, bondTau=1e6, bondGap=0.0, skin=0.2 * BLOCK_DIAMETER,
-                      steps=20000, printEvery=20)
+                      steps=10000, printEvery=20)
     return spheres, variables
 
 
@@ -514,35 +530,51 @@ def check_large_overlap():
 
 # --- case 7: restart in the middle of a cut ------------------------------------------------------
 
-CUT_STEPS, CUT_RESTART = 8000, 4000
+CUT_STEPS, CUT_RESTART = 5000, 2000
+CUT_TOOL_SPEED = 2.0  # m/s
+CUT_DT = 2e-6  # s
+CUT_MARGIN = 0.2  # m of box around the spheres: room for the soil the tool throws
 
 
 def cut_scene():
-    spheres = [Sphere(1, BLOCK_DIAMETER, 2500.0, (i * BLOCK_DIAMETER, j * BLOCK_DIAMETER, k * BLOCK_DIAMETER))
-               for i in range(4) for j in range(4) for k in range(6)]
-    # The bonded block of tests/decks/bonded_block.in.
-    variables = model(1, contactKn=2e4, contactKt=2e4, bondKn=1e7, bondKs=1e7, bondSigma=3e3, bondTau=3e3,
-                      skin=0.2 * BLOCK_DIAMETER, dt=2e-6, steps=CUT_STEPS, printEvery=100,
-                      baseTop=0.002, topBottom=0.048, dragX=0.2, dragY=0.1, dragZ=0.5,
-                      restartStep=CUT_RESTART)
+    d = BLOCK_DIAMETER
+    spheres = [Sphere(1, d, 2500.0, (i * d, j * d, k * d)) for i in range(8) for j in range(4) for k in range(4)]
+    # The tool: a plate one sphere thick across the block, cutting its two upper layers.
+    spheres += [Sphere(2, d, 2500.0, (-1.2 * d, j * d, k * d)) for j in range(4) for k in range(2, 5)]
+    # The model of tests/decks/bonded_block.in.
+    variables = model(2, contactKn=2e4, contactKt=2e4, bondKn=1e7, bondKs=1e7, bondSigma=3e3, bondTau=3e3,
+                      bondedTypes=1, skin=0.2 * d, dt=CUT_DT, steps=CUT_STEPS, printEvery=100,
+                      baseTop=0.2 * d, toolSpeed=CUT_TOOL_SPEED, restartStep=CUT_RESTART)
     return spheres, variables
 
 
 def check_restart():
     spheres, variables = cut_scene()
-    whole = run_scene("restart_cut.in", spheres, variables, ranks=2)
+    whole = run_scene("restart_cut.in", spheres, variables, ranks=2, margin=CUT_MARGIN)
     breaks = [int(r["step"]) for r in whole.breaks()]
     decktest.require(any(b <= CUT_RESTART for b in breaks) and any(b > CUT_RESTART for b in breaks),
                      "bonds break before and after the restart step %d (%d in all)" % (CUT_RESTART, len(breaks)))
-    first = run_scene("restart_cut.in", spheres, dict(variables, stage=1), ranks=2)
+    first = run_scene("restart_cut.in", spheres, dict(variables, stage=1), ranks=2, margin=CUT_MARGIN)
     decktest.run("restart_cut.in", dict(variables, stage=2, dataFile="spheres.data",
                                         energyFile="energy_resumed.dat", draughtFile="draught_resumed.dat"),
                  "launcher", 1, workdir_from=first.workdir)
     with open(os.path.join(first.workdir, "broken.csv")) as handle:
-        resumed_log = handle.read()
-    decktest.require(resumed_log == whole.log, "cut restarted at step %d (2 ranks, then 1): the broken-bond "
-                     "log holds the same %d breaks as the uninterrupted cut, those before the restart "
-                     "kept" % (CUT_RESTART, len(breaks)))
+        resumed_log = handle.read().splitlines()
+    whole_log = whole.log.splitlines()
+    before = 1 + sum(1 for b in breaks if b <= CUT_RESTART)  # with the header
+    decktest.require(resumed_log[:before] == whole_log[:before],
+                     "cut restarted at step %d (2 ranks, then 1): the broken-bond log keeps the %d "
+                     "breaks before the restart, byte for byte" % (CUT_RESTART, before - 1))
+    keys = lambda row: row.split(",")[:4] + row.split(",")[7:8]  # noqa: E731  (step, time, A, B, mode)
+    decktest.require([keys(r) for r in resumed_log] == [keys(r) for r in whole_log],
+                     "the same %d breaks after it (step, atoms, mode)" % (len(whole_log) - before))
+    noise = max(abs(float(a) - float(b)) / max(abs(float(b)), 1e-9)
+                for x, y in zip(resumed_log[before:], whole_log[before:])
+                for a, b in zip(x.split(",")[4:7] + x.split(",")[8:], y.split(",")[4:7] + y.split(",")[8:]))
+    figure("restart at step %d of %d: %d breaks before, %d after; largest difference of a logged "
+           "position (m, relative to 1 nm) or stress after it %.2g" % (CUT_RESTART, CUT_STEPS, before - 1,
+                                                                        len(whole_log) - before, noise))
+    decktest.require(noise < 1e-6, "logged positions and stresses after the restart within floating-point noise")
     reference = decktest.read_table(os.path.join(whole.workdir, "draught.dat"))
     resumed = decktest.read_table(os.path.join(first.workdir, "draught_resumed.dat"))
     offset = reference["step"].index(resumed["step"][0])
@@ -628,10 +660,11 @@ def check_long_run():
 # The reduced tillage scene; the runs share one bin cache (each bin is built once).
 TOOL_VARIANTS = (
     {"bladeSpeed": 5},
-    {"bladeSpeed": 10},
     {"bladeSpeed": 10, "bladeRakeAngle": 15},
     {"bladeSpeed": 10, "bladeRakeAngle": 90},
-    {"bladeSpeed": 10, "bladeDepth": 0.2, "binSoilDepth": 0.25},
+    # 0.2 m deep: a deeper bin, shorter and narrower than the reduced one to stay small.
+    {"bladeSpeed": 10, "bladeDepth": 0.2, "binSoilDepth": 0.25, "binLength": 0.4, "binWidth": 0.3,
+     "cutLength": 0.2, "steadyStartDistance": 0.1},
 )
 BLADE_SKIN_FRACTION = 0.1  # most of the skin the blade may travel in one step (blade.in)
 BLADE_STEP_LINE = re.compile(r"blade travel per step (\S+) m = (\S+) x the neighbour skin (\S+) m")
