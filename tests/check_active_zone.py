@@ -27,11 +27,12 @@ import tempfile
 import decktest
 from check_tillage_reduced import driver, run_case
 
-# Relative bound on |draught(zone) - draught(no zone)| / draught(no zone). On
-# the reduced scene the steady draught of three insertion seeds spreads by a
-# sample std of 4.5% of its mean (examples/README.md, "Active zone"); the zone
-# must not move the draught by more than about two of those.
-DRAUGHT_BOUND = 0.10
+# Relative bound on |draught(zone) - draught(no zone)| / draught(no zone). The
+# zone perturbs the cut as a new insertion seed does, and on the reduced scene
+# the steady draught of three seeds spreads by a sample std of 1.75% of its
+# mean (examples/README.md, "Active zone"); the difference of two such draughts
+# has a std of sqrt(2) x 1.75% = 2.5%: three of those.
+DRAUGHT_BOUND = 0.075
 DEPTH, RAKE = 0.1, 45.0  # the reduced scene's D and the deck's alpha
 L_LINE = re.compile(r"active zone: L = (\S+) x D \(cot alpha \+ cot beta\*\) = \S+ x (\S+) m = (\S+) m")
 
