@@ -252,9 +252,9 @@ def check_non_finite():
         for ranks in (1, 2):
             variables = dict(pair.PARAMETERS, steps=steps, poisonForce=int(poison == "force"))
             text = run_for_error("nonfinite.in", variables, ranks)
-            # The bond reports the pair (1 and 2); the bonding fix, at the end of a step, the atom.
+            # The bond reports the pair (1 and 2); the bonding fix, after the position update, the atom.
             match = re.search(r"at step (\d+) reached the bond between atoms 1 and 2", text) or \
-                re.search(r"torque of atom 2 at step (\d+)", text)
+                re.search(r"of atom 2 at step (\d+)", text)
             decktest.require(match is not None, "%s on %d ranks: the error names the atom and the step:\n%s"
                              % (poison, ranks, text[-1500:]))
             step = int(match.group(1))
