@@ -252,7 +252,8 @@ def check_non_finite():
         for ranks in (1, 2):
             variables = dict(pair.PARAMETERS, steps=steps, poisonForce=int(poison == "force"))
             text = run_for_error("nonfinite.in", variables, ranks)
-            # The bond reports the pair (1 and 2); the bonding fix, after the position update, the atom.
+            # The bond names the pair (1 and 2); the bonding fix, after the position update,
+            # the atom.
             match = re.search(r"at step (\d+) reached the bond between atoms 1 and 2", text) or \
                 re.search(r"of atom 2 at step (\d+)", text)
             decktest.require(match is not None, "%s on %d ranks: the error names the atom and the step:\n%s"
@@ -571,9 +572,10 @@ def check_restart():
     noise = max(abs(float(a) - float(b)) / max(abs(float(b)), 1e-9)
                 for x, y in zip(resumed_log[before:], whole_log[before:])
                 for a, b in zip(x.split(",")[4:7] + x.split(",")[8:], y.split(",")[4:7] + y.split(",")[8:]))
-    figure("restart at step %d of %d: %d breaks before, %d after; largest difference of a logged "
-           "position (m, relative to 1 nm) or stress after it %.2g" % (CUT_RESTART, CUT_STEPS, before - 1,
-                                                                        len(whole_log) - before, noise))
+    # Relative differences; for values below 1e-9 (coordinates near 0 m) relative to 1e-9.
+    figure("restart at step %d of %d: %d breaks before, %d after; largest relative difference of a "
+           "logged position or stress after it %.2g" % (CUT_RESTART, CUT_STEPS, before - 1,
+                                                        len(whole_log) - before, noise))
     decktest.require(noise < 1e-6, "logged positions and stresses after the restart within floating-point noise")
     reference = decktest.read_table(os.path.join(whole.workdir, "draught.dat"))
     resumed = decktest.read_table(os.path.join(first.workdir, "draught_resumed.dat"))
