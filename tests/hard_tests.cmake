@@ -6,5 +6,5 @@ foreach(subtest IN ITEMS strong_bonds reach_guard time_step stiffness_contrast r
   soil_deck_test(hard.${subtest} hard/check_hard.py ${subtest})
   set_tests_properties(hard.${subtest} PROPERTIES LABELS "deck;hard")
 endforeach()
-# Four tillage cuts and two bins: 100-400 s with the machine quiet or loaded (2 cores).
+# Four tillage cuts and two bins: 400 s measured on 2 cores at a load of 16.
 set_tests_properties(hard.tool_motion PROPERTIES TIMEOUT 1500)
