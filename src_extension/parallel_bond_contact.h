@@ -506,9 +506,10 @@ class ParallelBondCohesion : public CohesionModelBase {
   }
 
 
-  // Guard at 90 % of the widened reach; a stretch allowance of at most 10 % of r_i + r_j.
+  // Guard at 90 % of the widened reach; a stretch allowance of at most 25 % of r_i + r_j (the
+  // fine soil's bonds stretch 15 % before they break in tension; "unbreakable" ones stay far less).
   static constexpr double kReachGuardFraction = 0.9;
-  static constexpr double kMaxStretchAllowance = 0.1;
+  static constexpr double kMaxStretchAllowance = 0.25;
 
   const StrengthSource strengthSource;
   const char *modelName;
