@@ -2,9 +2,11 @@
 #include "fix_active_zone_mesh.h"
 
 #include <mpi.h>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 
 #include "atom.h"
 #include "comm.h"
@@ -120,8 +122,27 @@ void FixActiveZoneMesh::init()
 
 void FixActiveZoneMesh::toolBounds(double *lo, double *hi) const
 {
-  // The mesh keeps its global box up to date on every move (all ranks agree).
-  meshFix->triMesh()->getGlobalBoundingBox().getBoxBounds(lo, hi);
+  // Of this step's nodes, over every rank's own triangles. (The mesh's own
+  // global box takes in the origin when a rank owns no triangle.)
+  TriMesh *mesh = meshFix->triMesh();
+  double extent[6];  // -lo, hi: one maximum reduction for both
+  for (int d = 0; d < 6; d++) extent[d] = -std::numeric_limits<double>::max();
+  const int triangles = mesh->sizeLocal();
+  for (int t = 0; t < triangles; t++)
+    for (int n = 0; n < 3; n++) {
+      double node[3];
+      mesh->node(t, n, node);
+      for (int d = 0; d < 3; d++) {
+        extent[d] = std::max(extent[d], -node[d]);
+        extent[3 + d] = std::max(extent[3 + d], node[d]);
+      }
+    }
+  double global[6];
+  MPI_Allreduce(extent, global, 6, MPI_DOUBLE, MPI_MAX, world);
+  for (int d = 0; d < 3; d++) {
+    lo[d] = -global[d];
+    hi[d] = global[3 + d];
+  }
 }
 
 bool FixActiveZoneMesh::withinReach(const double *lo, const double *hi, const double *x,
@@ -194,7 +215,7 @@ void FixActiveZoneMesh::post_integrate()
   for (int i = 0; i < nall; i++) mask[i] &= ~activatedBit;
 
   // Every rank holds the centres of all frozen particles, which do not move,
-  // and the mesh's global box: all decide alike without communicating.
+  // and the same box of the mesh: all decide alike.
   double lo[3], hi[3];
   toolBounds(lo, hi);
   const size_t entries = frozenCentres.size();

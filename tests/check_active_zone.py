@@ -1,15 +1,15 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The active zone (fix active_zone/mesh, examples/common/active_zone.in) on
 the reduced tillage scene (examples/run_tillage.py --reduced, coarse soil, a
-fresh bin cache), cut with the zone on 2 ranks, off on 2 ranks and on 1 rank:
+fresh bin cache), cut with the zone on 2 ranks, off on 2 ranks and on 1 and 4 ranks:
   - L printed at the start of the cut is activeZoneSafetyFactor x
     D (cot alpha + cot beta*), with beta* from soil-uee --csv;
   - frozen particles never move: their largest displacement since the start
     of the cut is exactly 0 in every row of active_zone.csv; particles are
     activated once and for good (frozen + activated constant, frozen never
     rising), some are frozen at the start and some still at the end;
-  - 1 and 2 ranks freeze and activate the same particles at the same steps
-    (active_zone.csv identical);
+  - 1, 2 and 4 ranks freeze and activate the same particles at the same steps
+    (active_zone.csv identical; with 4 ranks some own no blade triangle);
   - the steady draught with the zone is within DRAUGHT_BOUND of the draught
     without it;
   - without the zone (activeZone 0) nothing is frozen and no log is written.
@@ -134,18 +134,19 @@ def test():
     check_bad_fix_input(workdir)
     check_bad_deck_input(workdir)
     cache = os.path.join(workdir, "bins")
-    zone_dir, off_dir, serial_dir = (os.path.join(workdir, name) for name in ("zone", "off", "zone-1rank"))
+    zone_dir, off_dir, serial_dir = (os.path.join(workdir, name) for name in ("zone", "off", "zone-ranks"))
     zone, _ = run_case(zone_dir, cache)
     check_reach(cut_screen(zone_dir))
     zone_log = read_log(zone_dir)
     check_frozen_stay(zone_log, "2 ranks")
 
-    code, _ = driver(serial_dir, cache, ranks=1)
-    decktest.require(code == 0, "the zone case on 1 rank runs (exit %d)" % code)
-    serial_log = read_log(serial_dir)
-    decktest.require(serial_log == zone_log,
-                     "1 and 2 ranks: the same particles frozen and activated at the same steps (%d rows)"
-                     % len(zone_log))
+    for ranks in (1, 4):
+        ranks_dir = "%s-%d" % (serial_dir, ranks)
+        code, _ = driver(ranks_dir, cache, ranks=ranks)
+        decktest.require(code == 0, "the zone case on %d ranks runs (exit %d)" % (ranks, code))
+        decktest.require(read_log(ranks_dir) == zone_log,
+                         "%d and 2 ranks: the same particles frozen and activated at the same steps (%d rows)"
+                         % (ranks, len(zone_log)))
 
     off, _ = run_case(off_dir, cache, "--var", "activeZone", "0")
     decktest.require("active zone" not in cut_screen(off_dir) and
