@@ -247,7 +247,9 @@ void FixActiveZoneMesh::post_integrate()
   next_reneighbor = update->ntimestep;
   FixParallelBondCreate *bonds =
       static_cast<FixParallelBondCreate *>(modify->find_fix_style("parallel_bond/create", 0));
-  if (bonds) bonds->restoreDormantBonds(activatedBit);
+  // Only pairs of two unmoved atoms (just activated, or still frozen) get their bond back: an
+  // atom active before has moved, and a pair it forms now was not bonded at the bonding step.
+  if (bonds) bonds->restoreDormantBonds(activatedBit | frozenBit);
 }
 
 double FixActiveZoneMesh::compute_vector(int n)

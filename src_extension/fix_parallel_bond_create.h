@@ -45,11 +45,12 @@ class FixParallelBondCreate : public Fix {
   double memory_usage();
 
   // --- for other fixes -------------------------------------------------------
-  // In this step's force computation, pairs that hold no bond state and have an atom with
-  // groupbit in its mask get the bond the bonding step gave them: zero load at the current
-  // distance, within the bonding gap, not counted as created. For a fix that dropped the pairs
-  // of atoms that have not moved since bonding (fix active_zone). Cleared at the end of the step.
-  void restoreDormantBonds(int groupbit) { dormantGroupBit |= groupbit; }
+  // In this step's force computation, pairs that hold no bond state and whose two atoms both
+  // have a bit of groupbits in their mask get the bond the bonding step gave them: zero load at
+  // the current distance, within the bonding gap, not counted as created. For a fix that dropped
+  // the pairs of atoms that have not moved since bonding and names exactly those atoms
+  // (fix active_zone/mesh). Cleared at the end of the step.
+  void restoreDormantBonds(int groupbits) { dormantGroupBit |= groupbits; }
   // Bond radius multiplier, stiffnesses and strengths of a type pair, as the model uses them
   // (valid once a force computation has run).
   const soilbond::BondParameters &bondParameters(int itype, int jtype) const;

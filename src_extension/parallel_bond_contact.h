@@ -477,11 +477,12 @@ class ParallelBondCohesion : public CohesionModelBase {
     }
   }
 
-  // A pair without bond state gets one in the bonding pass, or when one of its atoms is in the
-  // group whose dormant bonds are being restored; either way only within the bonding gap.
+  // A pair without bond state gets one in the bonding pass, or when both its atoms are among those
+  // that have not moved since bonding (dormant bonds restored); either way only within the gap.
   bool createsBond(const SurfacesCloseData &data) const
   {
-    if (!creating && !((atom->mask[data.i] | atom->mask[data.j]) & dormantGroupBit)) return false;
+    if (!creating && !((atom->mask[data.i] & dormantGroupBit) && (atom->mask[data.j] & dormantGroupBit)))
+      return false;
     if (!bondFix->bondable(data.i, data.j)) return false;
     const double gapLimit = (1.0 + bondFix->bondingGap()) * data.radsum;
     return data.rsq <= gapLimit * gapLimit;
@@ -532,7 +533,7 @@ class ParallelBondCohesion : public CohesionModelBase {
   bool applyForces;  // the pass adds forces (LIGGGHTS' computeflag)
   FixParallelBondCreate *bondFix;
   bool creating;
-  int dormantGroupBit;  // atoms whose dormant bonds are restored in this pass (0: none)
+  int dormantGroupBit;  // atoms unmoved since bonding whose bonds are restored now (0: none)
   double reachGuardSq;  // (guard distance / (r_i + r_j))^2
   double stepTime;      // dt of this pass (s); 0 in setup passes
 };
