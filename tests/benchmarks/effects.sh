@@ -4,9 +4,11 @@
 # without it (tests/README.md, "Benchmarks"). Two scenes, the other settings at the
 # tillage decks' defaults (bending and twisting on, tension_cutoff, local damping,
 # broken-bond log, no rolling resistance, no VTK):
-#   bed  tests/benchmarks/effects_bed.in on 1 rank: a bonded block sheared under gravity; the
-#        CPU time (user + system, /usr/bin/time) of each run less that of a run without time
-#        steps, which on a loaded machine varies far less than the wall-clock loop time
+#   bed  tests/benchmarks/effects_bed.in on 1 rank: a bonded block sheared under gravity,
+#        measured as the instructions it executes (valgrind's callgrind, METER=instructions,
+#        the default when valgrind is installed: exact, whatever the machine's load; one round
+#        of BED_STEPS=20 steps, VTK every 10) or its CPU time (METER=cpu, /usr/bin/time user +
+#        system; 1000 steps, VTK every 50), each less that of the same run without time steps
 #   cut  the reduced tillage cut (examples/run_tillage.py --reduced) on 2 ranks, cut stage
 #        only: the effects that leave the settled bin alone (VTK, active zone)
 # Each configuration runs once per round, rounds interleaved, so that a change of the
@@ -27,6 +29,14 @@ if [ "${1:-}" = "--draught" ]; then
 fi
 build=$(cd "${1:-$repo/build}" && pwd)
 rounds=${ROUNDS:-5}
+if command -v valgrind > /dev/null; then meter=${METER:-instructions}; else meter=${METER:-cpu}; fi
+if [ "$meter" = instructions ]; then
+  bed_steps=${BED_STEPS:-20}
+  vtk_every=10
+else
+  bed_steps=${BED_STEPS:-1000}
+  vtk_every=50
+fi
 cut_rounds=${CUT_ROUNDS:-3}  # the cut scene in the first rounds only: its runs are long
 scenes=${SCENES:-bed cut}
 launcher=$build/liggghts-soil
@@ -52,10 +62,10 @@ bed_configurations=(
   "rolling_epsd2|rolling resistance epsd2|rolling;epsd2"
   "rolling_epsd3|rolling resistance epsd3|rolling;epsd3"
   "log_off|broken-bond log|bondOptions;"
-  "particle_vtk|VTK of the particles, every 50 steps|vtkEvery;50"
-  "bond_vtk|VTK of the bonds, every 50 steps|bondVtkEvery;50"
+  "particle_vtk|VTK of the particles|vtkEvery;$vtk_every"
+  "bond_vtk|VTK of the bonds|bondVtkEvery;$vtk_every"
 )
-bed_reference=(bending on twisting on damping 1 bondOptions "log broken.csv")
+bed_reference=(bending on twisting on damping 1 bondOptions "log broken.csv" benchmarkSteps "$bed_steps")
 
 # Cut scene: only inputs that leave the settled bin alone (one bin for all); the bond and
 # rolling settings are soil inputs, each of which would settle a bin of its own.
@@ -92,16 +102,23 @@ run_bed() {  # name round settings...
   shift 2
   local dir=$work/bed_${name}_$round
   mkdir -p "$dir"
-  local args=() overrides=("${bed_reference[@]}" "$@") k
+  # LIGGGHTS keeps the first -var of a name: the configuration's own settings go first.
+  local args=() overrides=("$@" "${bed_reference[@]}") k
   for ((k = 0; k < ${#overrides[@]}; k += 2)); do
     args+=(-var "${overrides[k]}" "${overrides[k + 1]}")
   done
-  (cd "$dir" && /usr/bin/time -f "cpu %U %S" -o cpu.txt \
-     "$launcher" -in "$repo/tests/benchmarks/effects_bed.in" -log none "${args[@]}" > screen.txt 2>&1) ||
+  local measure=(/usr/bin/time -f "cpu %U %S" -o cpu.txt)
+  [ "$meter" = instructions ] && measure=(valgrind --tool=callgrind --callgrind-out-file=/dev/null)
+  (cd "$dir" && "${measure[@]}" "$launcher" -in "$repo/tests/benchmarks/effects_bed.in" -log none \
+     "${args[@]}" > screen.txt 2>&1) ||
     { echo "effects.sh: bed $name failed, see $dir/screen.txt" >&2; tail -5 "$dir/screen.txt" >&2; exit 1; }
-  local seconds
-  seconds=$(awk '/^cpu/ {print $2 + $3}' "$dir/cpu.txt")
-  printf 'bed\t%s\t%s\t%s\n' "$name" "$round" "$seconds" >> "$results"
+  local value
+  if [ "$meter" = instructions ]; then
+    value=$(sed -n 's/^==[0-9]*== Collected : \([0-9]*\)$/\1/p' "$dir/screen.txt")
+  else
+    value=$(awk '/^cpu/ {print $2 + $3}' "$dir/cpu.txt")
+  fi
+  printf 'bed\t%s\t%s\t%s\n' "$name" "$round" "$value" >> "$results"
   rm -rf "$dir/vtk"
 }
 
@@ -131,6 +148,8 @@ if [ "$mode" = costs ]; then
       if [ "$scene" = cut ] && ((round > cut_rounds)); then
         continue
       elif [ "$scene" = bed ]; then
+        # Instruction counts are the same in every round.
+        [ "$meter" = instructions ] && ((round > 1)) && continue
         for configuration in "${bed_configurations[@]}"; do
           IFS='|' read -r name effect fields <<< "$configuration"
           split_settings "$fields"
@@ -162,7 +181,7 @@ else
 fi
 
 echo "effects.sh: load at end: $(uptime)"
-/usr/bin/python3 - "$results" "$mode" <<'EOF'
+/usr/bin/python3 - "$results" "$mode" "$meter" <<'EOF'
 import statistics, sys
 rows = [line.rstrip("\n").split("\t") for line in open(sys.argv[1]) if line.strip()]
 # The pairs compared: (scene, effect, with, without); an effect on by default is "with" in the reference.
@@ -185,7 +204,8 @@ pairs = [
 times = {}
 for row in rows:
     times.setdefault((row[0], row[1]), {})[int(row[2])] = [float(v) for v in row[3:]]
-# Bed: CPU seconds of the time steps alone, the same round's setup-only run subtracted.
+# Bed: instructions or CPU seconds of the time steps alone, the same round's setup-only run
+# subtracted.
 setup = times.pop(("bed", "setup"), {})
 for (scene, name), values in times.items():
     if scene == "bed":
@@ -200,10 +220,13 @@ if sys.argv[2] == "draught":
         print("| %s | %.1f | %.3f | %.1f | %.1f | %+.1f |" % (name, loop, loop / reference[0], draught, std,
                                                           draught - reference[1]))
     sys.exit(0)
-print("\nbed: CPU time of the time steps (s); cut: LIGGGHTS loop time of the cut (s, wall clock)")
+unit = "10^9 instructions" if sys.argv[3] == "instructions" else "s"
+scale = 1e-9 if sys.argv[3] == "instructions" else 1.0
+print("\nbed: %s of the time steps (%s); cut: LIGGGHTS loop time of the cut (s, wall clock)"
+      % ("instructions" if sys.argv[3] == "instructions" else "CPU time", unit))
 # Load only ever slows a run down, so the fastest of the rounds is the best estimate of the work;
 # the per-round ratios show the spread.
-print("\n| scene | effect | fastest with / without (s) | ratio of the fastest | median of per-round ratios | per-round ratios |")
+print("\n| scene | effect | fastest with / without | ratio of the fastest | median of per-round ratios | per-round ratios |")
 print("|---|---|---|---|---|---|")
 for scene in ("bed", "cut"):
     for effect, on, off in pairs:
@@ -212,8 +235,9 @@ for scene in ("bed", "cut"):
         with_, without = times[(scene, on)], times[(scene, off)]
         ratios = [with_[r][0] / without[r][0] for r in sorted(with_) if r in without]
         fastest_with, fastest_without = min(v[0] for v in with_.values()), min(v[0] for v in without.values())
-        print("| %s | %s | %.2f / %.2f | %.3f | %.3f | %s |" % (
-            scene, effect, fastest_with, fastest_without, fastest_with / fastest_without,
+        factor = scale if scene == "bed" else 1.0
+        print("| %s | %s | %.3f / %.3f | %.3f | %.3f | %s |" % (
+            scene, effect, fastest_with * factor, fastest_without * factor, fastest_with / fastest_without,
             statistics.median(ratios), " ".join("%.2f" % r for r in ratios)))
 EOF
 echo "effects.sh: raw times in $results"
