@@ -387,7 +387,7 @@ def plot_forces(series, result, path):
 
 def write_broken_bond_vtk(csv_path, vtk_path):
     """Legacy-VTK point cloud of the broken bonds (position, step, mode)."""
-    modes = {"tension": 1, "shear": 2, "bending": 3, "twist": 4}
+    modes = {"tension": 1, "shear": 2, "bending": 3, "twist": 4, "reach": 5}
     with open(csv_path) as handle:
         rows = list(csv.DictReader(handle))
     with open(vtk_path, "w") as out:
