@@ -12,7 +12,7 @@
 
 namespace soiluee {
 
-inline constexpr double kGravity = 9.81;  // m/s^2, fixed by the project's physics brief
+inline constexpr double kGravity = 9.81;  // m/s^2, standard gravity, as the decks' default
 
 // Wide: plane-strain wedge, no side effects. Narrow: central wedge plus two side crescents.
 enum class ToolModel { Narrow, Wide };

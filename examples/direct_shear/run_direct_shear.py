@@ -181,7 +181,7 @@ def model_inputs(args, scene):
     c = args.soil_cohesion
     d = scene["particle_diameter"]
     r_min, r_max = 0.5 * d * (1 - SIZE_SPREAD), 0.5 * d * (1 + SIZE_SPREAD)
-    kn = 0.5 * args.ball_normal_stiffness  # two equal balls in series (brief 3)
+    kn = 0.5 * args.ball_normal_stiffness  # two equal balls in series (examples/README.md)
     kt = kn * args.ball_stiffness_ratio
 
     # Critical step of the smallest bonded pair, with the contact springs as well as the bond

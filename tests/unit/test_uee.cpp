@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 //
-// Tests of the Universal Earthmoving Equation library against the brief's check vector, an independent force
+// Tests of the Universal Earthmoving Equation library against the check vector of calibration/uee/README.md, an independent force
 // balance of the soil wedge, the plan-view geometry of the side crescents and the limits of the models.
 #include <gtest/gtest.h>
 
