@@ -337,15 +337,22 @@ class ParallelBondCohesion : public CohesionModelBase {
     double criticalStep = 1e300;
     int criticalType = 0;
     double criticalRadius = 0.0, criticalMass = 0.0;
+    // The contact springs per type pair, looked up once: each lookup searches the fixes by name.
+    std::vector<double> normalSpring((ntypes + 1) * (ntypes + 1)), shearSpring(normalSpring.size());
+    for (int a = 1; a <= ntypes; a++)
+      for (int b = 1; b <= ntypes; b++) {
+        normalSpring[a * (ntypes + 1) + b] = contactStiffness("kn", a, b);
+        shearSpring[a * (ntypes + 1) + b] = contactStiffness("kt", a, b);
+      }
     const int *type = atom->type;
     for (int i = 0; i < atom->nlocal; i++) {
       const double radius = atom->radius[i], mass = atom->rmass[i];
       const double inertia = 0.4 * mass * radius * radius;
       const soilbond::BondedPairInertia twin = {mass, mass, inertia, inertia, radius, radius};
       for (int b = 1; b <= ntypes; b++) {
-        const double step = soilbond::bondCriticalTimeSteps(twin, contactStiffness("kn", type[i], b),
-                                                             contactStiffness("kt", type[i], b),
-                                                             pairParameters(type[i], b)).critical;
+        const int pair = type[i] * (ntypes + 1) + b;
+        const double step = soilbond::bondCriticalTimeSteps(twin, normalSpring[pair], shearSpring[pair],
+                                                             parameters[pair]).critical;
         if (step < criticalStep) {
           criticalStep = step;
           criticalType = type[i];
@@ -505,7 +512,6 @@ class ParallelBondCohesion : public CohesionModelBase {
     bondFix->recordBrokenBond(loads.breakMode, tagA, tagB, centre, loads.maxNormalStress,
                               loads.maxShearStress);
   }
-
 
   // Guard at 90 % of the widened reach; a stretch allowance of at most 25 % of r_i + r_j (the
   // fine soil's bonds stretch 15 % before they break in tension; "unbreakable" ones stay far less).
