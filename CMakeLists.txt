@@ -59,6 +59,16 @@ endif()
 message(STATUS "ABI guard: class layouts of ${LIGGGHTS_LIBRARY} match")
 unset(SOIL_ABI_RUN CACHE)
 
+# --- the bond physics kernel: plain C++ headers, no LIGGGHTS ----------------
+# g++'s pairwise (SLP) vectoriser packs the bond kernel's 3-vectors into shuffles that cost more
+# than they save: 7 % faster without (soil-kernel-benchmark). Results are the same bits either way.
+add_library(soil_bond_kernel INTERFACE)
+target_include_directories(soil_bond_kernel INTERFACE "${SOIL_EXTENSION_DIR}")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(SOIL_KERNEL_COMPILE_OPTIONS -fno-tree-slp-vectorize)
+endif()
+target_compile_options(soil_bond_kernel INTERFACE ${SOIL_KERNEL_COMPILE_OPTIONS})
+
 # --- the plugin: our styles as a library over Debian's libliggghts ----------
 file(GLOB SOIL_STYLE_SOURCES CONFIGURE_DEPENDS "${SOIL_EXTENSION_DIR}/*.cpp")
 add_library(liggghts_soil SHARED ${SOIL_STYLE_SOURCES}
@@ -72,12 +82,8 @@ target_link_libraries(liggghts_soil PUBLIC "${LIGGGHTS_LIBRARY}" MPI::MPI_CXX ${
 # The library exports ~15k symbols, template instances among them; ours must
 # not interpose them. C++11 because the same sources build inside LIGGGHTS.
 set(SOIL_PLUGIN_COMPILE_OPTIONS -fvisibility=hidden -fvisibility-inlines-hidden -Wall)
-# g++'s pairwise (SLP) vectoriser packs the bond kernel's 3-vectors into shuffles that cost more
-# than they save: 7 % faster without (soil-kernel-benchmark). Results are the same bits either way.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set(SOIL_KERNEL_COMPILE_OPTIONS -fno-tree-slp-vectorize)
-endif()
-target_compile_options(liggghts_soil PRIVATE ${SOIL_PLUGIN_COMPILE_OPTIONS} ${SOIL_KERNEL_COMPILE_OPTIONS})
+target_compile_options(liggghts_soil PRIVATE ${SOIL_PLUGIN_COMPILE_OPTIONS})
+target_link_libraries(liggghts_soil PRIVATE soil_bond_kernel)
 set_target_properties(liggghts_soil PROPERTIES CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON
   INSTALL_RPATH "$ORIGIN")
 
@@ -99,8 +105,7 @@ install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/liggghts-soil/e
 
 # The bond kernel alone, for its cost (tests/README.md, "Benchmarks"): not a test.
 add_executable(soil-kernel-benchmark tests/benchmarks/kernel_benchmark.cpp)
-target_include_directories(soil-kernel-benchmark PRIVATE "${SOIL_EXTENSION_DIR}")
-target_compile_options(soil-kernel-benchmark PRIVATE ${SOIL_KERNEL_COMPILE_OPTIONS})
+target_link_libraries(soil-kernel-benchmark PRIVATE soil_bond_kernel)
 set_target_properties(soil-kernel-benchmark PROPERTIES CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON)
 
 # --- tools, calibration, the source overlay ---------------------------------

@@ -5,16 +5,19 @@ set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the deck test
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 include(GoogleTest)
 
-# --- unit tests of the plain-C++ physics (no LIGGGHTS) ----------------------
+# --- unit tests of the plain-C++ physics (no LIGGGHTS), label `unit` --------
+# soil_unit_test(<name> <library>...): unit/<name>.cpp linked with the libraries it tests.
 function(soil_unit_test name)
   add_executable(${name} unit/${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
   target_compile_features(${name} PRIVATE cxx_std_17)
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
-soil_unit_test(test_parallel_bond_kernel)
-target_include_directories(test_parallel_bond_kernel PRIVATE "${SOIL_EXTENSION_DIR}")
+# The parallel-bond kernel, split by what each file checks (shared fixture: unit/bond_test_support.h).
+soil_unit_test(test_break_modes soil_bond_kernel)
+soil_unit_test(test_bond_transport soil_bond_kernel)
+soil_unit_test(test_strength_rules_timestep soil_bond_kernel)
 soil_unit_test(test_uee soil_uee)
 soil_unit_test(test_blade_geometry soil_blade_geometry)
 
