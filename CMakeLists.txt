@@ -3,7 +3,14 @@ cmake_minimum_required(VERSION 3.18)
 project(liggghts_soil VERSION 0.1.0 LANGUAGES C CXX)
 
 include(GNUInstallDirs)
+# The plain build needs no GoogleTest: the tests (tests/CMakeLists.txt) come with -DBUILD_TESTING=ON.
+option(BUILD_TESTING "Build the unit and deck tests (needs GoogleTest)" OFF)
 include(CTest)
+
+# Without a build type the compiler would not optimise; the overlay LIGGGHTS takes the same flags.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Debug, Release, RelWithDebInfo or MinSizeRel" FORCE)
+endif()
 
 option(SOIL_TEST_OVERLAY "Also build the source-overlay LIGGGHTS and test it (minutes)" OFF)
 set(LIGGGHTS_SOURCE_DIR "" CACHE PATH "LIGGGHTS-PUBLIC source tree for the overlay build")
@@ -13,7 +20,7 @@ set(SOIL_ABI_EXTRA_DEFINITIONS "" CACHE STRING
 set(SOIL_EXTENSION_DIR "${CMAKE_CURRENT_SOURCE_DIR}/src_extension")
 set(SOIL_GENERATED_DIR "${CMAKE_CURRENT_BINARY_DIR}/generated")
 
-# --- Debian's LIGGGHTS, Open MPI, VTK ---------------------------------------
+# --- Debian's LIGGGHTS and Open MPI -----------------------------------------
 find_path(LIGGGHTS_INCLUDE_DIR lammps.h PATH_SUFFIXES liggghts
           DOC "LIGGGHTS headers (Debian: libliggghts-dev)")
 find_library(LIGGGHTS_LIBRARY liggghts DOC "libliggghts.so (Debian: libliggghts-dev)")
@@ -22,9 +29,9 @@ if(NOT LIGGGHTS_INCLUDE_DIR OR NOT LIGGGHTS_LIBRARY)
 endif()
 set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI REQUIRED COMPONENTS C CXX)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore)
 
-# Debian built libliggghts with these; headers must see the same.
+# Debian built libliggghts with these; headers must see the same (they change class layouts, not
+# includes: no VTK or JPEG header is needed, fix parallel_bond/vtk writes its XML itself).
 set(SOIL_LIGGGHTS_DEFINITIONS LAMMPS_VTK LAMMPS_JPEG OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 
 include("${SOIL_EXTENSION_DIR}/plugin/SoilStyleHeaders.cmake")
@@ -91,8 +98,9 @@ add_executable(liggghts-soil "${SOIL_EXTENSION_DIR}/plugin/soil_launcher_main.cp
                              "${SOIL_EXTENSION_DIR}/plugin/post_create_hook.cpp")
 target_link_libraries(liggghts-soil PRIVATE liggghts_soil)
 target_compile_options(liggghts-soil PRIVATE ${SOIL_PLUGIN_COMPILE_OPTIONS})
+file(RELATIVE_PATH SOIL_BIN_TO_LIB "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}")
 set_target_properties(liggghts-soil PROPERTIES ENABLE_EXPORTS ON CXX_STANDARD 11
-  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+  INSTALL_RPATH "$ORIGIN/${SOIL_BIN_TO_LIB}")
 
 add_library(liggghts_soil_preload SHARED "${SOIL_EXTENSION_DIR}/plugin/post_create_hook.cpp")
 target_link_libraries(liggghts_soil_preload PRIVATE liggghts_soil)

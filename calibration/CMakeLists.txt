@@ -8,4 +8,4 @@ target_compile_features(soil_uee PUBLIC cxx_std_17)
 add_executable(soil-uee uee/soil_uee_main.cpp)
 target_link_libraries(soil-uee PRIVATE soil_uee)
 
-install(TARGETS soil-uee RUNTIME DESTINATION bin)
+install(TARGETS soil-uee RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,9 +1,35 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
+# The test suite, configured only with -DBUILD_TESTING=ON. Each group of tests (the part of a
+# test's name before the first dot) is defined in one tests/<group>_tests.cmake file.
 find_package(GTest REQUIRED)
-# Debian's python3: the deck tests plot with its python3-matplotlib.
-set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the deck tests")
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 include(GoogleTest)
+
+# The deck tests need a Python with matplotlib, numpy and VTK's modules: -DPython3_EXECUTABLE=...,
+# else the first python3 on PATH that has them (a virtualenv's or pyenv's often lacks them).
+set(soil_python_modules "import matplotlib, numpy, vtkmodules")
+if(NOT Python3_EXECUTABLE)
+  string(REPLACE ":" ";" path_dirs "$ENV{PATH}")
+  foreach(dir IN LISTS path_dirs)
+    if(EXISTS "${dir}/python3")
+      execute_process(COMMAND "${dir}/python3" -c "${soil_python_modules}"
+                      RESULT_VARIABLE modules_missing OUTPUT_QUIET ERROR_QUIET)
+      if(NOT modules_missing)
+        set(Python3_EXECUTABLE "${dir}/python3" CACHE FILEPATH "Python of the deck tests")
+        break()
+      endif()
+    endif()
+  endforeach()
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+execute_process(COMMAND "${Python3_EXECUTABLE}" -c "${soil_python_modules}"
+                RESULT_VARIABLE modules_missing OUTPUT_QUIET ERROR_QUIET)
+if(modules_missing)
+  message(FATAL_ERROR "${Python3_EXECUTABLE} cannot import matplotlib, numpy and vtkmodules, which "
+    "the deck tests need: install python3-matplotlib and python3-vtk9 (Debian), or configure with "
+    "-DPython3_EXECUTABLE=<a python3 that has them>.")
+endif()
+# Debian's LIGGGHTS executable: the deck tests' LD_PRELOAD entry point.
+find_program(LIGGGHTS_EXECUTABLE liggghts REQUIRED DOC "Debian's liggghts (package liggghts)")
 
 # --- unit tests of the plain-C++ physics (no LIGGGHTS), label `unit` --------
 # soil_unit_test(<name> <library>...): unit/<name>.cpp linked with the libraries it tests.
@@ -18,14 +44,15 @@ endfunction()
 soil_unit_test(test_break_modes soil_bond_kernel)
 soil_unit_test(test_bond_transport soil_bond_kernel)
 soil_unit_test(test_strength_rules_timestep soil_bond_kernel)
+soil_unit_test(test_strength_scatter soil_bond_kernel)
 soil_unit_test(test_uee soil_uee)
 soil_unit_test(test_blade_geometry soil_blade_geometry)
 
-# --- deck tests: real LIGGGHTS runs through the entry points ----------------
+# --- deck tests: real LIGGGHTS runs through the entry points, label `deck` --
 set(SOIL_DECK_ENVIRONMENT
   "SOIL_LAUNCHER=$<TARGET_FILE:liggghts-soil>"
   "SOIL_PRELOAD_LIBRARY=$<TARGET_FILE:liggghts_soil_preload>"
-  "SOIL_STOCK_LIGGGHTS=/usr/bin/liggghts"
+  "SOIL_STOCK_LIGGGHTS=${LIGGGHTS_EXECUTABLE}"
   "SOIL_BLADE=$<TARGET_FILE:soil-blade>"
   "SOIL_UEE=$<TARGET_FILE:soil-uee>"
   "PYTHONDONTWRITEBYTECODE=1")
@@ -41,23 +68,12 @@ function(soil_deck_test name script)
                        LABELS deck)
 endfunction()
 
-soil_deck_test(damping_local.falling_sphere_alpha_0.3 check_falling_sphere.py 0.3)
-soil_deck_test(damping_local.falling_sphere_alpha_0.7 check_falling_sphere.py 0.7)
-soil_deck_test(damping_local.clear_and_bad_input check_damping_input.py)
-
-add_test(NAME abi_guard.rejects_mismatched_flags
-         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_abi_guard.sh" "${PROJECT_SOURCE_DIR}")
-set_tests_properties(abi_guard.rejects_mismatched_flags PROPERTIES TIMEOUT 300)
-
+include(damping_tests.cmake)
+include(build_tests.cmake)
 include(parallel_bond_tests.cmake)
-soil_deck_test(parallel_bond.bonded_block_mpi_and_restart check_bonded_block.py)
 include(tillage_tests.cmake)
 include(soil_strength_tests.cmake)
-soil_deck_test(parallel_bond.bad_input check_bond_input.py)
-
-add_test(NAME install.runs_from_prefix
-         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh" "${PROJECT_BINARY_DIR}")
 include(calibration_tests.cmake)
-include(effects_tests.cmake)
+include(rolling_tests.cmake)
 include(active_zone_tests.cmake)
 include(hard_tests.cmake)

@@ -10,11 +10,11 @@ overlay="${SOIL_TEST_OVERLAY:-0}"
 
 configure=(-DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON)
 if [[ "$overlay" == 1 ]]; then
-  bash "$root/src_extension/install_dependencies.sh" --with-overlay
+  bash "$root/src_extension/install_dependencies.sh" --with-tests --with-overlay
   source_dir="$(bash "$root/src_extension/cmake/fetch_liggghts_source.sh" "$build/liggghts-source")"
   configure+=(-DLIGGGHTS_SOURCE_DIR="$source_dir")
 else
-  bash "$root/src_extension/install_dependencies.sh"
+  bash "$root/src_extension/install_dependencies.sh" --with-tests
 fi
 cmake -S "$root" -B "$build" "${configure[@]}"
 cmake --build "$build" -j "$(nproc)"

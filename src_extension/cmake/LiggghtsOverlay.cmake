@@ -228,7 +228,8 @@ add_executable(liggghts-soil-overlay ${_soil_sources})
 target_include_directories(liggghts-soil-overlay PRIVATE "${_soil_overlay_dir}")
 set_target_properties(liggghts-soil-overlay PROPERTIES
                       CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-target_compile_options(liggghts-soil-overlay PRIVATE -O2 ${SOIL_KERNEL_COMPILE_OPTIONS})
+# Optimisation comes from CMAKE_BUILD_TYPE like every other target (Release: -O3 -DNDEBUG).
+target_compile_options(liggghts-soil-overlay PRIVATE ${SOIL_KERNEL_COMPILE_OPTIONS})
 target_link_libraries(liggghts-soil-overlay PRIVATE MPI::MPI_CXX)
 if(VTK_FOUND)
   target_compile_definitions(liggghts-soil-overlay PRIVATE LAMMPS_VTK)

@@ -8,4 +8,4 @@ target_compile_features(soil_blade_geometry PUBLIC cxx_std_17)
 add_executable(soil-blade soil_blade_main.cpp)
 target_link_libraries(soil-blade PRIVATE soil_blade_geometry)
 
-install(TARGETS soil-blade RUNTIME DESTINATION bin)
+install(TARGETS soil-blade RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# Deck tests of fix damping/local: the falling sphere's closed form for two damping
+# coefficients, `clear` and bad input.
+soil_deck_test(damping_local.falling_sphere_alpha_0.3 check_falling_sphere.py 0.3)
+soil_deck_test(damping_local.falling_sphere_alpha_0.7 check_falling_sphere.py 0.7)
+soil_deck_test(damping_local.clear_and_bad_input check_damping_input.py)
