@@ -12,7 +12,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixDampingLocal::FixDampingLocal(LAMMPS *lmp, int narg, char **arg)
-  : Fix(lmp, narg, arg), dampingCoefficient(0.0), dampRotation(false)
+  : Fix(lmp, narg, arg), dampingCoefficient(0.0), dampRotation(false), setupLoadsPending(false)
 {
   if (narg != 4)
     error->all(FLERR, "Illegal fix damping/local command: expected "
@@ -28,8 +28,9 @@ FixDampingLocal::FixDampingLocal(LAMMPS *lmp, int narg, char **arg)
 int FixDampingLocal::setmask()
 {
   // PRE_FINAL_INTEGRATE runs after every post_force fix (gravity, walls, ...),
-  // so the damping sees the fully summed unbalanced force.
-  return PRE_FINAL_INTEGRATE;
+  // so the damping sees the fully summed unbalanced force. PRE_INITIAL_INTEGRATE
+  // damps the forces of the run's setup, which the first half kick uses.
+  return PRE_INITIAL_INTEGRATE | PRE_FINAL_INTEGRATE;
 }
 
 void FixDampingLocal::init()
@@ -37,9 +38,19 @@ void FixDampingLocal::init()
   dampRotation = atom->omega_flag && atom->torque_flag;
 }
 
+// Fixes add their setup forces in setup() in the order they were defined, so
+// fixes after this one would still be missing here; before the first step's
+// integration every fix has added its share.
 void FixDampingLocal::setup(int)
 {
+  setupLoadsPending = true;
+}
+
+void FixDampingLocal::pre_initial_integrate()
+{
+  if (!setupLoadsPending) return;
   dampUnbalancedLoads();
+  setupLoadsPending = false;
 }
 
 void FixDampingLocal::pre_final_integrate()

@@ -21,6 +21,7 @@ class FixDampingLocal : public Fix {
   int setmask();
   void init();
   void setup(int);
+  void pre_initial_integrate();
   void pre_final_integrate();
 
  private:
@@ -28,6 +29,7 @@ class FixDampingLocal : public Fix {
 
   double dampingCoefficient;  // alpha_d in [0, 1), dimensionless
   bool dampRotation;          // false when atoms carry no torque/omega
+  bool setupLoadsPending;     // the forces of the run's setup are not damped yet
 };
 
 }
