@@ -1,0 +1,607 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""What accuracy costs in time: the tillage scene's draught and wall time against
+particle size, time step, bin size, settling criterion, bonding gap, steady
+window and number of seeds; the reference extrapolated to d -> 0; the error-cost
+map with its Pareto front and the presets chosen from it.
+
+    python3 examples/accuracy_cost.py --soil coarse|fine|both [--budget-minutes M]
+        [--quick] [--ranks 2] [--launcher PATH]
+
+Every run goes through examples/run_tillage.py and is cached (key: soil, inputs,
+ranks, a digest of the decks and drivers and of the build); a second call reuses
+what is there and runs only what is missing, so a study can be stopped and
+resumed. Writes examples/accuracy/<soil>_runs.csv, PNG plots and
+examples/ACCURACY.md (examples/README.md, "Accuracy and cost")."""
+import argparse
+import csv
+import datetime
+import hashlib
+import json
+import math
+import os
+import platform
+import random
+import subprocess
+import sys
+import time
+
+EXAMPLES_DIR = os.path.dirname(os.path.abspath(__file__))
+REPO_DIR = os.path.dirname(EXAMPLES_DIR)
+SOILS = ("coarse", "fine")
+DEFAULT_DIAMETER = 0.018        # m, the decks' particleDiameter
+DEFAULT_BOND_STIFFNESS = 1e7    # Pa/m, the decks' bondNormalStiffness and bondShearStiffness
+BALL_STIFFNESS = {"coarse": 6000.0, "fine": 20000.0}  # N/m, the decks' ballNormalStiffness
+DEFAULT_SEED = 15485863         # the decks' particleSeed
+# The reduced scene of run_tillage.py --reduced has d = 20 mm.
+REDUCED_DIAMETER = 0.02
+RECORD_VERSION = 2  # of the cached run records: a new field is a new version
+PRESET_TARGETS = (("quick", 0.15), ("default", 0.05), ("converged", 0.02))
+
+
+class StudyError(Exception):
+    """A user error: reported in one line, exit status 2."""
+
+
+# ----------------------------------------------------------------------------- the plan
+
+def primes_after(start, count):
+    """The `count` primes above `start` (seeds: LIGGGHTS wants primes > 10000)."""
+    found, n = [], start
+    while len(found) < count:
+        n += 1
+        if n % 2 and all(n % k for k in range(3, int(math.isqrt(n)) + 1, 2)):
+            found.append(n)
+    return found
+
+
+def size_scaled_stiffness(contact, bond, diameter, reference_diameter):
+    """Contact spring (N/m) and bond stiffness per area (Pa/m) at `diameter` that keep the
+    bulk stiffness they give at `reference_diameter` (examples/README.md, "Accuracy and
+    cost"): the contact spring ∝ d, the bond's per area ∝ 1/d."""
+    ratio = diameter / reference_diameter
+    return contact * ratio, bond / ratio
+
+
+def size_scaled(soil, diameter, reference_diameter):
+    """Deck inputs at another particle size with the default's bulk properties; bond
+    strengths (Pa) and the bulk density stay as they are."""
+    ball, bond = size_scaled_stiffness(BALL_STIFFNESS[soil], DEFAULT_BOND_STIFFNESS, diameter,
+                                       reference_diameter)
+    return {"particleDiameter": "%.6g" % diameter, "ballNormalStiffness": "%.6g" % ball,
+            "bondNormalStiffness": "%.6g" % bond, "bondShearStiffness": "%.6g" % bond}
+
+
+def study_plan(soil, quick):
+    """(knob, knob value, inputs) for every point of the study in the order they
+    run: what the map needs most first, so that a budget cuts the least needed."""
+    d0 = REDUCED_DIAMETER if quick else DEFAULT_DIAMETER
+    base = size_scaled(soil, d0, d0)
+
+    def size(scale):
+        inputs = size_scaled(soil, scale * d0, d0)
+        return ("particleDiameter", float(inputs["particleDiameter"]), inputs)
+
+    def knob(name, value):
+        return (name, value, dict(base, **{name: "%g" % value}))
+
+    if quick:
+        return [size(1.0), knob("timeStepFraction", 0.3), size(0.8)]
+    return ([size(1.0), size(1.5), size(1.25), knob("timeStepFraction", 0.8),
+             knob("timeStepFraction", 0.3), size(0.8), knob("timeStepFraction", 0.2), size(2.0 / 3.0),
+             knob("binLength", 0.7), knob("binLength", 1.0), knob("binWidth", 0.45), knob("binWidth", 0.8),
+             knob("settleKineticEnergyRatio", 1e-3), knob("settleKineticEnergyRatio", 1e-5),
+             knob("bondGap", 0.02), knob("bondGap", 0.1), size(4.0 / 7.0), knob("timeStepFraction", 0.1),
+             size(0.5)])
+
+
+# ----------------------------------------------------------------------------- running
+
+def file_digest(paths):
+    digest = hashlib.sha256()
+    for path in paths:
+        digest.update(path.encode())
+        with open(path, "rb") as handle:
+            digest.update(handle.read())
+    return digest.hexdigest()[:16]
+
+
+def find_launcher(given):
+    for candidate in (given, os.environ.get("SOIL_LAUNCHER"), os.path.join(REPO_DIR, "build", "liggghts-soil")):
+        if candidate and os.path.isfile(candidate) and os.access(candidate, os.X_OK):
+            return os.path.abspath(candidate)
+    raise StudyError("liggghts-soil not found: give --launcher, set SOIL_LAUNCHER or build into build/")
+
+
+def build_digest(launcher):
+    """The launcher and the plugin library next to it (a rebuilt plugin is another build)."""
+    folder = os.path.dirname(launcher)
+    libraries = sorted(os.path.join(folder, name) for name in os.listdir(folder)
+                       if name.startswith("libliggghts_soil") and name.endswith(".so"))
+    return file_digest([launcher] + libraries)
+
+
+def deck_digest(soil):
+    common = os.path.join(EXAMPLES_DIR, "common")
+    files = sorted(os.path.join(common, name) for name in os.listdir(common) if name.endswith(".in"))
+    files += [os.path.join(EXAMPLES_DIR, "%s_soil" % soil, "soil.in"),
+              os.path.join(EXAMPLES_DIR, "run_tillage.py")]
+    return file_digest(files)
+
+
+class Runner:
+    """Runs and caches single tillage cases."""
+
+    def __init__(self, soil, options):
+        self.soil, self.options = soil, options
+        self.launcher = find_launcher(options.launcher)
+        self.identity = {"record": RECORD_VERSION, "soil": soil, "quick": options.quick, "ranks": options.ranks,
+                         "decks": deck_digest(soil), "build": build_digest(self.launcher)}
+        self.cache_dir = os.path.join(options.cache_dir, soil)
+        os.makedirs(self.cache_dir, exist_ok=True)
+        self.ran = 0
+
+    def key(self, inputs):
+        text = json.dumps(dict(self.identity, inputs=inputs), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+    def cached(self, inputs):
+        path = os.path.join(self.cache_dir, self.key(inputs) + ".json")
+        if os.path.exists(path):
+            with open(path) as handle:
+                return json.load(handle)
+        return None
+
+    def run(self, inputs):
+        key = self.key(inputs)
+        output = os.path.join(self.cache_dir, key)
+        command = [sys.executable, os.path.join(EXAMPLES_DIR, "run_tillage.py"), "--soil", self.soil,
+                   "--ranks", str(self.options.ranks), "--launcher", self.launcher,
+                   "--output-dir", output, "--cache-dir", os.path.join(self.options.cache_dir, "bins")]
+        if self.options.quick:
+            command.append("--reduced")
+        for name, value in sorted(inputs.items()):
+            command += ["--var", name, value]
+        started = time.time()
+        proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8",
+                              errors="replace")
+        wall = time.time() - started
+        if proc.returncode != 0:
+            raise StudyError("run %s failed (rc %d): %s" % (key, proc.returncode, proc.stdout.strip()[-800:]))
+        with open(os.path.join(output, "result.json")) as handle:
+            result = json.load(handle)
+        record = {"inputs": inputs, "wall_s": wall, "draught_mean_N": result["draught_mean_N"],
+                  "draught_std_N": result["draught_std_N"], "samples": result["steady_samples"],
+                  "particles": result["particles"], "uee_narrow_N": result["uee_draught_N"]["narrow"],
+                  "uee_wide_N": result["uee_draught_N"]["wide"],
+                  "particle_steps": result["bin_loops"]["particle_steps"] + result["cut_loops"]["particle_steps"],
+                  "bin_wall_s": result["bin_wall_s"], "cut_wall_s": result["cut_wall_s"],
+                  "series_csv": result["series_csv"], "finished": time.strftime("%Y-%m-%d %H:%M:%S")}
+        with open(os.path.join(self.cache_dir, key + ".json"), "w") as handle:
+            json.dump(record, handle, indent=1)
+        self.ran += 1
+        return record
+
+
+def predicted_wall(done, inputs, default_wall):
+    """Wall time (s) of a run from the measured cost law of the runs so far: ∝ d^-b, b fitted
+    (4 when fewer than two sizes ran: d^-3 particles times d^-1 steps), and ∝ 1/dt fraction."""
+    d = float(inputs["particleDiameter"])
+    sizes = {}
+    for record in done:
+        if record["knob"] == "particleDiameter":
+            sizes.setdefault(float(record["inputs"]["particleDiameter"]), []).append(record["wall_s"])
+    points = [(math.log(s), math.log(sum(w) / len(w))) for s, w in sizes.items()]
+    if len(points) >= 2:
+        slope, intercept = line_fit(points)
+        wall = math.exp(intercept + slope * math.log(d))
+    else:
+        wall = default_wall * (d / DEFAULT_DIAMETER) ** -4
+    return wall * 0.5 / float(inputs.get("timeStepFraction", 0.5))
+
+
+def run_study(soil, options, report):
+    runner = Runner(soil, options)
+    seeds = [DEFAULT_SEED] + primes_after(DEFAULT_SEED, options.seeds - 1)
+    deadline = time.time() + 60.0 * options.budget_minutes
+    done, skipped = [], []
+    extra_default_seeds = primes_after(seeds[-1], max(0, options.default_seeds - options.seeds))
+    points = [(knob, value, inputs, seeds) for knob, value, inputs in study_plan(soil, options.quick)]
+    points.insert(7, points[0][:3] + (extra_default_seeds,))  # the default's extra seeds: SE vs n
+    for knob, value, inputs, point_seeds in points:
+        for seed in point_seeds:
+            run_inputs = dict(inputs, particleSeed=str(seed))
+            record = runner.cached(run_inputs)
+            if record is None:
+                expected = predicted_wall(done, run_inputs, options.default_wall)
+                if time.time() + expected > deadline:
+                    skipped.append((knob, value, seed, expected))
+                    report("skipped %s = %g seed %d: expected %.0f s, budget left %.0f s"
+                           % (knob, value, seed, expected, deadline - time.time()))
+                    continue
+                report("running %s = %g seed %d (expected %.0f s)" % (knob, value, seed, expected))
+                record = runner.run(run_inputs)
+            record = dict(record, knob=knob, value=value, seed=seed)
+            done.append(record)
+    report("%s: %d runs, %d new, %d skipped over the budget" % (soil, len(done), runner.ran, len(skipped)))
+    return done, skipped, runner.identity
+
+
+# ----------------------------------------------------------------------------- analysis
+
+def line_fit(points):
+    """Least-squares slope and intercept of y = a + b x."""
+    n = len(points)
+    mx = sum(x for x, _ in points) / n
+    my = sum(y for _, y in points) / n
+    sxx = sum((x - mx) ** 2 for x, _ in points)
+    slope = sum((x - mx) * (y - my) for x, y in points) / sxx
+    return slope, my - slope * mx
+
+
+def mean_and_error(values, within_errors):
+    """Mean over seeds and its standard error; with one seed the within-run error of the
+    time series (an underestimate: the samples are correlated)."""
+    n = len(values)
+    mean = sum(values) / n
+    if n >= 2:
+        spread = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
+        return mean, spread / math.sqrt(n), spread
+    return mean, within_errors[0], float("nan")
+
+
+def grouped(records):
+    """Per (knob, value): mean draught, its error, seed spread, mean wall time, particles."""
+    groups = {}
+    for record in records:
+        groups.setdefault((record["knob"], record["value"]), []).append(record)
+    rows = []
+    for (knob, value), members in sorted(groups.items()):
+        within = [r["draught_std_N"] / math.sqrt(max(1, r["samples"])) for r in members]
+        mean, error, spread = mean_and_error([r["draught_mean_N"] for r in members], within)
+        rows.append({"knob": knob, "value": value, "seeds": len(members), "draught_N": mean,
+                     "error_N": error, "seed_spread_N": spread,
+                     "wall_s": sum(r["wall_s"] for r in members) / len(members),
+                     "particle_steps": sum(r["particle_steps"] for r in members) / len(members),
+                     "particles": members[0]["particles"], "members": members})
+    return rows
+
+
+def richardson(sizes):
+    """Extrapolation F(d) = F0 + C d^p to d -> 0 over (d, mean, error) with the order p
+    chosen by weighted least squares on a grid, its uncertainty from resampling the means
+    within their errors. None with fewer than three sizes."""
+    if len(sizes) < 3:
+        return None
+
+    def fit(points):
+        best = None
+        for step in range(10, 401, 5):
+            p = step / 100.0
+            w = [1.0 / max(e, 1e-9) ** 2 for _, _, e in points]
+            x = [d ** p for d, _, _ in points]
+            y = [m for _, m, _ in points]
+            sw = sum(w)
+            mx = sum(wi * xi for wi, xi in zip(w, x)) / sw
+            my = sum(wi * yi for wi, yi in zip(w, y)) / sw
+            sxx = sum(wi * (xi - mx) ** 2 for wi, xi in zip(w, x))
+            c = sum(wi * (xi - mx) * (yi - my) for wi, xi, yi in zip(w, x, y)) / sxx
+            f0 = my - c * mx
+            chi2 = sum(wi * (yi - f0 - c * xi) ** 2 for wi, xi, yi in zip(w, x, y))
+            if best is None or chi2 < best[0]:
+                best = (chi2, p, f0, c)
+        return best
+
+    chi2, order, f0, coefficient = fit(sizes)
+    generator = random.Random(12345)
+    draws = []
+    for _ in range(200):
+        draws.append(fit([(d, generator.gauss(m, e), e) for d, m, e in sizes])[2])
+    mean = sum(draws) / len(draws)
+    spread = math.sqrt(sum((v - mean) ** 2 for v in draws) / (len(draws) - 1))
+    return {"F0_N": f0, "F0_error_N": spread, "order": order, "coefficient": coefficient,
+            "chi2": chi2, "dof": len(sizes) - 3}
+
+
+def reference(rows):
+    sizes = sorted((r["value"], r["draught_N"], r["error_N"]) for r in rows
+                   if r["knob"] == "particleDiameter")
+    extrapolated = richardson(sizes)
+    if extrapolated:
+        return extrapolated["F0_N"], extrapolated["F0_error_N"], extrapolated, sizes
+    finest = sizes[0]
+    return finest[1], finest[2], None, sizes
+
+
+def pareto(rows):
+    """Rows not beaten in both error and wall time by another row."""
+    front = [r for r in rows if not any(o["rel_error"] <= r["rel_error"] and o["wall_s"] < r["wall_s"]
+                                        or o["rel_error"] < r["rel_error"] and o["wall_s"] <= r["wall_s"]
+                                        for o in rows)]
+    return sorted(front, key=lambda r: r["wall_s"])
+
+
+def window_study(records, lengths):
+    """Steady-window length (m of travel) against the draught's spread over seeds, from the
+    force series of the default runs re-averaged over windows ending where the deck's ends."""
+    rows = []
+    for length in lengths:
+        means = []
+        for record in records:
+            with open(record["series_csv"]) as handle:
+                series = [(float(r["blade_x_m"]), float(r["draught_N"])) for r in csv.DictReader(handle)]
+            end = max(x for x, _ in series)
+            window = [f for x, f in series if end - length <= x <= end]
+            if window:
+                means.append(sum(window) / len(window))
+        if len(means) >= 2:
+            mean = sum(means) / len(means)
+            spread = math.sqrt(sum((m - mean) ** 2 for m in means) / (len(means) - 1))
+            rows.append((length, mean, spread, len(means)))
+    return rows
+
+
+def cost_law(rows, knob, measure="wall_s"):
+    points = [(math.log(r["value"]), math.log(r[measure])) for r in rows if r["knob"] == knob]
+    if len(points) < 2:
+        return None
+    return line_fit(points)[0]
+
+
+def analyse(soil, records, skipped, identity):
+    rows = grouped(records)
+    ref, ref_error, extrapolation, sizes = reference(rows)
+    for row in rows:
+        row["rel_error"] = abs(row["draught_N"] - ref) / ref
+        row["rel_error_bar"] = math.hypot(row["error_N"], ref_error) / ref
+    default_value = REDUCED_DIAMETER if identity["quick"] else DEFAULT_DIAMETER
+    defaults = [r for r in records if r["knob"] == "particleDiameter" and abs(r["value"] - default_value) < 1e-12]
+    return {"soil": soil, "rows": rows, "reference_N": ref, "reference_error_N": ref_error,
+            "extrapolation": extrapolation, "sizes": sizes, "front": pareto(rows),
+            "size_exponent": cost_law(rows, "particleDiameter"),
+            "step_exponent": cost_law(rows, "timeStepFraction"),
+            "size_work_exponent": cost_law(rows, "particleDiameter", "particle_steps"),
+            "windows": window_study(defaults, (0.05, 0.1, 0.15, 0.2)),
+            "default_seeds": defaults, "skipped": skipped, "identity": identity,
+            "uee": (records[0]["uee_narrow_N"], records[0]["uee_wide_N"]) if records else (None, None)}
+
+
+def presets(study):
+    chosen = []
+    for name, target in PRESET_TARGETS:
+        fitting = [r for r in study["front"] if r["rel_error"] <= target]
+        chosen.append((name, target, fitting[0] if fitting else None))
+    return chosen
+
+
+# ----------------------------------------------------------------------------- output
+
+def write_runs_csv(path, records, reference_value):
+    columns = ["knob", "value", "seed", "particleDiameter_m", "timeStepFraction", "particles",
+               "draught_mean_N", "draught_std_N", "samples", "relative_error", "wall_s", "bin_wall_s",
+               "cut_wall_s", "particle_steps",
+               "uee_narrow_N", "finished", "inputs"]
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(columns)
+        for r in records:
+            writer.writerow([r["knob"], "%g" % r["value"], r["seed"], r["inputs"]["particleDiameter"],
+                             r["inputs"].get("timeStepFraction", "0.5"), r["particles"],
+                             "%.2f" % r["draught_mean_N"], "%.2f" % r["draught_std_N"], r["samples"],
+                             "%.4f" % (abs(r["draught_mean_N"] - reference_value) / reference_value),
+                             "%.1f" % r["wall_s"], "%.1f" % r["bin_wall_s"], "%.1f" % r["cut_wall_s"],
+                             "%.4g" % r["particle_steps"], "%.1f" % r["uee_narrow_N"],
+                             r["finished"], " ".join("%s=%s" % kv for kv in sorted(r["inputs"].items()))])
+
+
+def plot(study, folder):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    soil, rows = study["soil"], study["rows"]
+    files = {}
+    figure, axes = plt.subplots(figsize=(6.4, 4.4))
+    for knob, marker in (("particleDiameter", "o"), ("timeStepFraction", "s"), ("binLength", "^"),
+                         ("binWidth", "v"), ("settleKineticEnergyRatio", "D"), ("bondGap", "P")):
+        chosen = [r for r in rows if r["knob"] == knob]
+        if chosen:
+            axes.errorbar([r["wall_s"] for r in chosen], [max(r["rel_error"], 1e-4) for r in chosen],
+                          yerr=[r["rel_error_bar"] for r in chosen], fmt=marker, label=knob, capsize=2)
+    front = study["front"]
+    axes.plot([r["wall_s"] for r in front], [max(r["rel_error"], 1e-4) for r in front], "k--", lw=1,
+              label="Pareto front")
+    axes.set_xscale("log")
+    axes.set_yscale("log")
+    axes.set_xlabel("wall time per run on %d ranks (s)" % study["identity"]["ranks"])
+    axes.set_ylabel("|draught - reference| / reference (-)")
+    axes.set_title("%s soil: error against cost" % soil)
+    axes.legend(fontsize=7)
+    figure.tight_layout()
+    files["map"] = os.path.join(folder, "%s_error_vs_cost.png" % soil)
+    figure.savefig(files["map"], dpi=110)
+    plt.close(figure)
+
+    figure, axes = plt.subplots(figsize=(6.4, 4.4))
+    sizes = study["sizes"]
+    axes.errorbar([d * 1e3 for d, _, _ in sizes], [m for _, m, _ in sizes], yerr=[e for _, _, e in sizes],
+                  fmt="o", capsize=3, label="DEM (mean over seeds, standard error)")
+    extrapolation = study["extrapolation"]
+    if extrapolation:
+        grid = [sizes[-1][0] * k / 50.0 for k in range(0, 51)]
+        axes.plot([d * 1e3 for d in grid],
+                  [extrapolation["F0_N"] + extrapolation["coefficient"] * d ** extrapolation["order"] for d in grid],
+                  "-", label="F0 + C d^%.2f, F0 = %.0f ± %.0f N" % (extrapolation["order"], extrapolation["F0_N"],
+                                                                   extrapolation["F0_error_N"]))
+    narrow, wide = study["uee"]
+    axes.axhline(narrow, color="C3", ls="--", label="UEE narrow %.0f N" % narrow)
+    axes.axhline(wide, color="C2", ls=":", label="UEE wide %.0f N" % wide)
+    axes.set_xlim(left=0)
+    axes.set_xlabel("median particle diameter d (mm)")
+    axes.set_ylabel("steady draught (N)")
+    axes.set_title("%s soil: draught against particle size" % soil)
+    axes.legend(fontsize=7)
+    figure.tight_layout()
+    files["size"] = os.path.join(folder, "%s_draught_vs_diameter.png" % soil)
+    figure.savefig(files["size"], dpi=110)
+    plt.close(figure)
+    return files
+
+
+def effects_section():
+    """The measured cost of each effect, as the effects benchmark left it in examples/README.md."""
+    with open(os.path.join(EXAMPLES_DIR, "README.md")) as handle:
+        text = handle.read()
+    start = text.find("| effect | input (default) |")
+    if start < 0:
+        return "The effects table is missing from examples/README.md.\n"
+    end = text.find("\n\n", start)
+    return text[start:end] + "\n"
+
+
+def study_section(study, files, budget):
+    lines = ["## %s soil" % study["soil"].capitalize(), ""]
+    ref = study["reference_N"]
+    extrapolation = study["extrapolation"]
+    if extrapolation:
+        lines.append("Reference: F0 = %.1f ± %.1f N, the size runs extrapolated to d → 0 as F0 + C·d^p with "
+                     "p = %.2f fitted (weighted least squares over the orders 0.1–4; the error of F0 from 200 "
+                     "refits of the means drawn within their standard errors; χ² = %.2f on %d degrees of freedom)."
+                     % (ref, study["reference_error_N"], extrapolation["order"], extrapolation["chi2"],
+                        extrapolation["dof"]))
+    else:
+        lines.append("Reference: the finest size, %.1f ± %.1f N (fewer than three sizes ran: no extrapolation)."
+                     % (ref, study["reference_error_N"]))
+    lines += ["", "| knob | value | seeds | particles | draught (N) | ± (N) | seed spread (N) | error | wall (s) |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for r in study["rows"]:
+        lines.append("| %s | %g | %d | %d | %.1f | %.1f | %s | %.1f %% | %.0f |"
+                     % (r["knob"], r["value"], r["seeds"], r["particles"], r["draught_N"], r["error_N"],
+                        "–" if math.isnan(r["seed_spread_N"]) else "%.1f" % r["seed_spread_N"],
+                        100 * r["rel_error"], r["wall_s"]))
+    lines += ["", "Rows of the knobs other than `particleDiameter` are at the default size; their error is "
+              "mostly that of the size. ± is the standard error of the mean over seeds (with one seed: "
+              "the time series' own, which understates it)."]
+    cost = []
+    if study["size_exponent"] is not None:
+        cost.append("wall time ∝ d^%.2f" % study["size_exponent"])
+    if study["size_work_exponent"] is not None:
+        cost.append("particle-steps ∝ d^%.2f" % study["size_work_exponent"])
+    if study["step_exponent"] is not None:
+        cost.append("wall time ∝ (dt fraction)^%.2f" % study["step_exponent"])
+    if cost:
+        lines += ["", "Cost law (least squares in log–log over the runs): %s." % "; ".join(cost)]
+    if study["windows"]:
+        lines += ["", "Steady window (re-averaged from the default runs' force series, windows ending "
+                  "where the deck's ends):", "",
+                  "| window (m) | draught (N) | seed spread (N) | seeds |", "|---|---|---|---|"]
+        lines += ["| %.2f | %.1f | %.1f | %d |" % w for w in study["windows"]]
+    seeds = study["default_seeds"]
+    if len(seeds) >= 2:
+        values = [r["draught_mean_N"] for r in seeds]
+        mean = sum(values) / len(values)
+        spread = math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1))
+        lines += ["", "Seeds: at the default point %d seeds give %.1f N with a spread of %.1f N; the "
+                  "standard error of a mean over n seeds is %.1f N/√n (n = 2: %.1f N, 4: %.1f N)."
+                  % (len(values), mean, spread, spread, spread / math.sqrt(2), spread / 2)]
+    lines += ["", "Presets chosen from the Pareto front (the cheapest point within each error):", "",
+              "| preset | target | inputs | error | wall (s) | particles |", "|---|---|---|---|---|---|"]
+    for name, target, row in presets(study):
+        if row is None:
+            lines.append("| %s | %.0f %% | not reached in this study | – | – | – |" % (name, 100 * target))
+        else:
+            inputs = row["members"][0]["inputs"]
+            text = ", ".join("%s=%s" % (k, v) for k, v in sorted(inputs.items()) if k != "particleSeed")
+            lines.append("| %s | %.0f %% | %s | %.1f %% | %.0f | %d |" % (name, 100 * target, text,
+                                                                       100 * row["rel_error"], row["wall_s"],
+                                                                       row["particles"]))
+    if study["skipped"]:
+        lines += ["", "Left out over the budget of %g min (predicted wall time from the cost law): %s."
+                  % (budget, ", ".join("%s = %g seed %d (%.0f s)" % s for s in study["skipped"]))]
+    lines += ["", "![error against cost](accuracy/%s)" % os.path.basename(files["map"]),
+              "![draught against particle size](accuracy/%s)" % os.path.basename(files["size"]), ""]
+    return lines
+
+
+def write_report(path, studies, options):
+    cpu = "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as handle:
+            cpu = next(line.split(":", 1)[1].strip() for line in handle if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    lines = ["<!-- SPDX-License-Identifier: GPL-2.0-or-later -->",
+             "<!-- Generated by examples/accuracy_cost.py: edit that, not this. -->",
+             "# Accuracy and cost of the tillage scene", "",
+             "Generated %s UTC on %s (%d cores, load average %.1f at the end) by" % (
+                 datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M"), cpu, os.cpu_count() or 0,
+                 os.getloadavg()[0]),
+             "", "    python3 examples/accuracy_cost.py --soil %s --budget-minutes %g%s" % (
+                 options.soil, options.budget_minutes, " --quick" if options.quick else ""),
+             "", "Particle size is varied with size-independent bulk properties (examples/README.md, "
+             "\"Accuracy and cost\"): K_n ∝ d, bond stiffness per area ∝ 1/d, bond strengths in Pa and "
+             "the bulk density unchanged. Wall times are whole runs (settling, bonding and cut) of "
+             "`examples/run_tillage.py` on %d MPI ranks of a shared machine: compare them as ratios." % options.ranks,
+             ""]
+    for study, files in studies:
+        lines += study_section(study, files, options.budget_minutes)
+    lines += ["## Effects: what each costs", "",
+              "From the effects benchmark (`tests/benchmarks/effects.sh`, examples/README.md \"Cost of each "
+              "effect\"): an effect's cost beside what it changes in the coarse draught, to set against the "
+              "errors above (an effect that changes the draught by less than the preset's error only costs "
+              "time at that preset).", "", effects_section(),
+              "## Where the paper's setting would lie", "",
+              "Mak, Chen & Sadek (2012) do not give their particle size in what could be read of the paper. "
+              "With their ball stiffness at a known diameter d_p, the point on the size curve above at d_p "
+              "(with K_n scaled as here) would be their discretisation error; the calibrated K_n of "
+              "`calibration/` was found at the default d = 18 mm and moves with the preset by the K_n ∝ d "
+              "scaling only if the draught's resolution error is small at that preset: it is not measured "
+              "here (calibration per preset is not run).", ""]
+    with open(path, "w") as handle:
+        handle.write("\n".join(lines))
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--soil", required=True, choices=SOILS + ("both",))
+    parser.add_argument("--budget-minutes", type=float, default=90.0, help="for each soil (default 90)")
+    parser.add_argument("--quick", action="store_true",
+                        help="the reduced scene, two sizes and two time steps (the test of the pipeline)")
+    parser.add_argument("--ranks", type=int, default=2)
+    parser.add_argument("--seeds", type=int, default=None, help="seeds per point (default 2, quick 1)")
+    parser.add_argument("--default-seeds", type=int, default=5, help="seeds at the default point (default 5)")
+    parser.add_argument("--launcher", help="liggghts-soil (default $SOIL_LAUNCHER, then build/)")
+    parser.add_argument("--output-dir", default=EXAMPLES_DIR,
+                        help="where accuracy/ and ACCURACY.md go (default examples/)")
+    parser.add_argument("--cache-dir", default=os.path.join(EXAMPLES_DIR, "output", "accuracy"))
+    options = parser.parse_args(argv)
+    if options.seeds is None:
+        options.seeds = 1 if options.quick else 2
+    if options.quick:
+        options.default_seeds = min(options.default_seeds, options.seeds)
+    try:
+        if options.budget_minutes <= 0:
+            raise StudyError("--budget-minutes must be > 0 (got %g)" % options.budget_minutes)
+        if options.ranks < 1 or options.seeds < 1:
+            raise StudyError("--ranks and --seeds must be >= 1")
+        options.default_wall = 10.0 if options.quick else 40.0
+        folder = os.path.join(options.output_dir, "accuracy")
+        os.makedirs(folder, exist_ok=True)
+        studies = []
+        for soil in (SOILS if options.soil == "both" else (options.soil,)):
+            records, skipped, identity = run_study(soil, options, print)
+            if not records:
+                raise StudyError("%s: no run fitted in the budget" % soil)
+            study = analyse(soil, records, skipped, identity)
+            write_runs_csv(os.path.join(folder, "%s_runs.csv" % soil), records, study["reference_N"])
+            studies.append((study, plot(study, folder)))
+        write_report(os.path.join(options.output_dir, "ACCURACY.md"), studies, options)
+    except StudyError as failure:
+        print("accuracy_cost.py: error: %s" % failure, file=sys.stderr)
+        return 2
+    print("wrote %s and %s" % (os.path.join(options.output_dir, "ACCURACY.md"), folder))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+# The accuracy-cost study (examples/accuracy_cost.py): its size scaling and its pipeline.
+soil_deck_test(accuracy.scaled_block check_scaled_block.py)
+soil_deck_test(accuracy.quick_pipeline check_accuracy_quick.py)

@@ -1,0 +1,49 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""examples/accuracy_cost.py --quick: the study's pipeline on the reduced scene
+(two sizes, two time steps, one seed). The files are written, every number in
+them is finite, and a second call reuses every cached run and runs nothing."""
+import csv
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import decktest
+
+SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples", "accuracy_cost.py")
+
+
+def study(folder):
+    proc = subprocess.run([sys.executable, SCRIPT, "--soil", "coarse", "--quick", "--budget-minutes", "20",
+                           "--launcher", os.environ["SOIL_LAUNCHER"], "--output-dir", folder,
+                           "--cache-dir", os.path.join(folder, "cache")],
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8", timeout=1500)
+    decktest.require(proc.returncode == 0, "accuracy_cost.py --quick runs (rc %d)%s"
+                     % (proc.returncode, "" if proc.returncode == 0 else ":\n" + proc.stdout[-3000:]))
+    return proc.stdout
+
+
+def test():
+    folder = tempfile.mkdtemp(prefix="soil-accuracy-")
+    first = study(folder)
+    runs = os.path.join(folder, "accuracy", "coarse_runs.csv")
+    for path in (runs, os.path.join(folder, "ACCURACY.md"),
+                 os.path.join(folder, "accuracy", "coarse_error_vs_cost.png"),
+                 os.path.join(folder, "accuracy", "coarse_draught_vs_diameter.png")):
+        decktest.require(os.path.getsize(path) > 0, "%s written" % os.path.basename(path))
+    with open(runs) as handle:
+        rows = list(csv.DictReader(handle))
+    decktest.require(len(rows) == 3, "three runs: d = 20 and 16 mm at dt fraction 0.5, d = 20 mm at 0.3")
+    for column in ("draught_mean_N", "draught_std_N", "relative_error", "wall_s", "particle_steps"):
+        decktest.require(all(math.isfinite(float(r[column])) and float(r[column]) >= 0 for r in rows),
+                         "%s finite and >= 0 in every run" % column)
+    decktest.require(all(float(r["draught_mean_N"]) > 0 for r in rows), "every draught positive")
+    decktest.require("3 runs, 3 new" in first, "the first call ran all three")
+    second = study(folder)
+    decktest.require("3 runs, 0 new" in second, "the second call reused all three from the cache")
+    decktest.cleanup(folder)
+
+
+if __name__ == "__main__":
+    decktest.main(test)
