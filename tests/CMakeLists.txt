@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # The test suite, configured only with -DBUILD_TESTING=ON. Each group of tests (the part of a
-# test's name before the first dot) is defined in one tests/<group>_tests.cmake file.
+# test's name before the first dot) is defined in one tests/*_tests.cmake file, included below.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -73,7 +73,9 @@ include(build_tests.cmake)
 include(parallel_bond_tests.cmake)
 include(tillage_tests.cmake)
 include(soil_strength_tests.cmake)
+include(strength_scatter_tests.cmake)
 include(calibration_tests.cmake)
 include(rolling_tests.cmake)
 include(active_zone_tests.cmake)
 include(hard_tests.cmake)
+include(accuracy_tests.cmake)
