@@ -8,8 +8,9 @@ Method: evaluate the draught on a log-spaced bracket of K_n (runs in parallel),
 check that the response is monotonic, then find the root of
 log(draught / target) in log K_n with a safeguarded secant (Illinois) step until
 the draught is within the tolerance of the target. Every finished run is cached
-by its inputs, so an interrupted calibration resumes and a repeated one
-reproduces its result without running again."""
+by its inputs, the decks, the drivers, the build and the number of MPI ranks
+(calibration/README.md, "Cache"), so an interrupted calibration resumes and a
+repeated one reproduces its result without running again."""
 import argparse
 import concurrent.futures
 import csv
@@ -27,14 +28,18 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "examples"))
 import run_tillage  # noqa: E402  (the tillage driver, examples/run_tillage.py)
+import soil_tools  # noqa: E402  (examples/soil_tools.py)
 
 import plot_calibration  # noqa: E402
 
 PAPER_STIFFNESS = plot_calibration.PAPER_STIFFNESS
 
 
-class CalibrationError(RuntimeError):
-    pass
+class CalibrationError(soil_tools.SoilError):
+    """A soil that could not be calibrated: reported in RESULTS.md, exit status 1."""
+
+    def __init__(self, message):
+        super().__init__(message, soil_tools.RUN_FAILURE)
 
 
 def cache_key(soil, stiffness, settings):
@@ -49,11 +54,13 @@ class DraughtRuns:
     def __init__(self, soil, options):
         self.soil = soil
         self.options = options
-        # The decks and the driver are part of the key: a changed deck is a new run.
+        # A changed deck, driver or build, or another rank count, is a new run.
         decks = sorted(glob.glob(os.path.join(run_tillage.COMMON_DIR, "*.in"))) + \
-            [run_tillage.soil_file(soil), run_tillage.__file__]
+            [run_tillage.soil_file(soil), run_tillage.__file__, soil_tools.__file__]
+        launcher = soil_tools.find_tool("launcher", options.launcher)
         self.settings = {"variables": dict(options.var), "reduced": options.reduced,
-                         "ranks": options.ranks, "decks": run_tillage.file_digest(decks)}
+                         "ranks": options.ranks, "decks": soil_tools.file_digest(decks),
+                         "build": soil_tools.build_digest(launcher)}
         self.cache_dir = os.path.join(options.cache_dir, soil)
         os.makedirs(self.cache_dir, exist_ok=True)
         self.results = {}
@@ -81,7 +88,7 @@ class DraughtRuns:
                                         cache_dir=os.path.join(self.options.cache_dir, "bins"),
                                         launcher=self.options.launcher, blade=self.options.blade,
                                         uee=self.options.uee, report=lambda *_: None)
-        except run_tillage.TillageError as failure:
+        except soil_tools.SoilError as failure:
             raise CalibrationError("run at K_n = %g N/m failed: %s" % (stiffness, failure))
         record = {"soil": self.soil, "ballNormalStiffness_N_m": stiffness,
                   "draught_mean_N": case["draught_mean_N"], "draught_std_N": case["draught_std_N"],
@@ -142,15 +149,12 @@ def find_stiffness(runs, target, options):
 
 
 def uee_target(soil, options):
-    """The UEE draught (N) for the soil and tool the DEM runs use."""
-    given = dict(run_tillage.REDUCED_VARIABLES) if options.reduced else {}
-    given.update(dict(options.var))
-    classes = run_tillage.check_variables(soil, given)
-    uee = run_tillage.find_tool(options.uee, "SOIL_UEE", "soil-uee", "calibration/soil-uee")
-    draught = run_tillage.uee_draughts(uee, classes, given)[options.model]
-    if isinstance(draught, str):
-        raise CalibrationError("no UEE target for the %s soil: %s" % (soil, draught))
-    return draught
+    """The UEE draught (N) for the soil and tool the DEM runs use, or soil-uee's
+    message where the inputs are outside the UEE; bad --var input or a missing tool
+    is a SoilError (exit status 2)."""
+    given, classes = run_tillage.case_inputs(soil, dict(options.var), options.ranks, options.reduced)
+    uee = soil_tools.find_tool("uee", options.uee)
+    return run_tillage.uee_draughts(uee, classes, given)[options.model]
 
 
 def write_outputs(summaries, options):
@@ -167,7 +171,8 @@ def write_outputs(summaries, options):
                                  "%.4f" % r["draught_std_N"], "%.4f" % summary["target"],
                                  "%.1f" % r["wall_time_s"], int(r["cached"])])
     plot = os.path.join(options.output_dir, "draught_vs_stiffness.png")
-    plot_calibration.main(runs_csv, plot)
+    if any(summary["runs"].results for summary in summaries):
+        plot_calibration.main(runs_csv, plot)
     return runs_csv, plot
 
 
@@ -244,12 +249,16 @@ def main(argv):
     options = parse_arguments(argv)
     started = time.time()
     soils = ["coarse", "fine"] if options.soil == "both" else [options.soil]
+    # Every soil's inputs and tools are checked before the first DEM run.
+    targets = {soil: uee_target(soil, options) for soil in soils}
     summaries = []
     for soil in soils:
         runs = DraughtRuns(soil, options)
         target = float("nan")
         try:
-            target = uee_target(soil, options)
+            if isinstance(targets[soil], str):
+                raise CalibrationError("no UEE target for the %s soil: %s" % (soil, targets[soil]))
+            target = targets[soil]
             print("%s soil: UEE %s-tool draught target %.2f N" % (soil, options.model, target), flush=True)
             stiffness, outcome = find_stiffness(runs, target, options)
             print("%s soil: K_n* = %.4g N/m (%s; paper: %.0f N/m)" % (soil, stiffness, outcome, PAPER_STIFFNESS[soil]))
@@ -264,4 +273,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(soil_tools.run_main("calibrate.py", main))

@@ -1,21 +1,28 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""Draught vs ball normal stiffness with the UEE target, one panel per soil.
+"""Draught vs ball normal stiffness with the UEE target, one panel per soil
+(needs python3-matplotlib).
 Usage: plot_calibration.py calibration_runs.csv out.png"""
-import csv
+import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "examples"))
+import soil_tools  # noqa: E402  (examples/soil_tools.py)
 
 PAPER_STIFFNESS = {"coarse": 6.0e3, "fine": 2.0e4}  # N/m, Mak et al. (2012)
 
 
 def main(runs_csv, output):
-    rows = list(csv.DictReader(open(runs_csv)))
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise soil_tools.SoilError("the calibration plot needs matplotlib: install python3-matplotlib")
+    rows = soil_tools.read_csv(runs_csv)
     soils = sorted(set(r["soil"] for r in rows))
+    if not soils:
+        raise soil_tools.SoilError("%s holds no run to plot" % runs_csv, soil_tools.RUN_FAILURE)
     figure, axes = plt.subplots(1, len(soils), figsize=(5.5 * len(soils), 4.2), squeeze=False)
     for axis, soil in zip(axes[0], soils):
         mine = sorted((float(r["ballNormalStiffness_N_m"]), float(r["draught_mean_N"]),
@@ -34,7 +41,10 @@ def main(runs_csv, output):
         axis.legend(fontsize=8)
     figure.tight_layout()
     figure.savefig(output, dpi=120)
+    plt.close(figure)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    sys.exit(soil_tools.run_main("plot_calibration.py", lambda _: main(*sys.argv[1:]) or 0))

@@ -10,10 +10,12 @@ beside the Universal Earthmoving Equation's, for the coarse or the fine soil.
 The deck's inputs, their units and defaults are read from the decks themselves
 (examples/<soil>_soil/soil.in and examples/common/*_inputs.in, soil_properties.in,
 tillage.in); see examples/README.md. Settled, bonded bins are cached by the
-inputs they depend on and reused when only blade, cut or output inputs change.
+inputs they depend on, the build and the number of ranks, and reused when only
+blade, cut or output inputs change (examples/README.md, "Bin cache").
 
 Importable: run_case() runs one case and returns its results (steady_draught()
-just the mean draught); the calibration calls these."""
+just the mean draught); the calibration calls these. Failures raise
+soil_tools.SoilError."""
 import argparse
 import csv
 import fcntl
@@ -28,8 +30,10 @@ import sys
 import tempfile
 import time
 
+import soil_tools
+from soil_tools import SoilError
+
 EXAMPLES_DIR = os.path.dirname(os.path.abspath(__file__))
-REPO_DIR = os.path.dirname(EXAMPLES_DIR)
 COMMON_DIR = os.path.join(EXAMPLES_DIR, "common")
 SOILS = ("coarse", "fine")
 
@@ -42,11 +46,8 @@ BLADE_INPUT_FILES = ("blade_inputs.in", "tillage.in")
 # Set by this driver, not by --var.
 DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade", "soilUee")
 # Deck files a cached bin was built by: editing one invalidates the cache.
-BIN_DECK_FILES = ("soil_properties.in", "bin_inputs.in", "bin.in", "settle.in", "soil_model.in",
-                  "bonding.in", "tillage.in")
-STRING_VARIABLES = {"bondStrengthRule": ("tension_cutoff", "cohesion", "mohr_coulomb"),
-                    "bondBending": ("on", "off"), "bondTwisting": ("on", "off"),
-                    "rollingFriction": ("none", "cdt", "epsd", "epsd2", "epsd3")}
+BIN_DECK_FILES = ("soil_properties.in", "strength_rule.in", "bin_inputs.in", "bin.in", "settle.in",
+                  "soil_model.in", "bonding.in", "tillage.in")
 
 # The reduced scene of the test suite: a small bin of large particles and a
 # shallower cut, about 4.5k particles.
@@ -64,16 +65,8 @@ BIN_LINE = re.compile(r"^bin: (\S+) particles, particle density (\S+) kg/m\^3, b
                       r"kg/m\^3 \(core\), (\S+) kg/m\^3 \(whole bin\)")
 PARTICLES_LINE = re.compile(r"^particles: (\S+) at the start of the cut, (\S+) at its end")
 PROGRESS_LINE = re.compile(r"^progress: (\S+)% of the cut, blade edge at (\S+) m, draught (\S+) N")
-LOOP_LINE = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 SETTLING_LINE = re.compile(r"^settling: t = (\S+) s, kinetic energy ratio (\S+) \(settled below (\S+)\)")
-
-
-class TillageError(Exception):
-    """A failure with a message for the user; exit code 2 for bad input, 1 otherwise."""
-
-    def __init__(self, message, exit_code=1):
-        super().__init__(message)
-        self.exit_code = exit_code
+CORE_PACKING_LINE = re.compile(r"^variable corePacking equal (\S+)$")
 
 
 def read_inputs(path):
@@ -109,26 +102,26 @@ def deck_inputs(soil):
     return classes
 
 
+def is_number(text):
+    try:
+        return math.isfinite(float(text))
+    except ValueError:
+        return False
+
+
 def check_variables(soil, variables):
-    """Unknown names and non-numeric values are errors here; ranges are checked by the deck."""
+    """Unknown names and non-numeric values of numeric inputs are errors here; ranges,
+    and the names a string input (one whose default is not a number, such as
+    bondStrengthRule) takes, are checked by the deck."""
     classes = deck_inputs(soil)
     known = {name: value for inputs in classes.values() for name, value in inputs.items()}
     for name, value in variables.items():
         if name in DRIVER_VARIABLES:
-            raise TillageError("--var %s is set by run_tillage.py itself" % name, 2)
+            raise SoilError("--var %s is set by run_tillage.py itself" % name)
         if name not in known:
-            raise TillageError("unknown deck variable %r (known: %s)" % (name, ", ".join(sorted(known))), 2)
-        if name in STRING_VARIABLES:
-            if value not in STRING_VARIABLES[name]:
-                raise TillageError("--var %s %s: valid values are %s"
-                                   % (name, value, ", ".join(STRING_VARIABLES[name])), 2)
-            continue
-        try:
-            number = float(value)
-        except ValueError:
-            number = float("nan")
-        if not math.isfinite(number):
-            raise TillageError("--var %s %s: a number is needed (%s)" % (name, value, known[name][1]), 2)
+            raise SoilError("unknown deck variable %r (known: %s)" % (name, ", ".join(sorted(known))))
+        if is_number(known[name][0]) and not is_number(value):
+            raise SoilError("--var %s %s: a number is needed (%s)" % (name, value, known[name][1]))
     return classes
 
 
@@ -142,53 +135,16 @@ def effective_value(classes, variables, name):
     raise KeyError(name)
 
 
-def file_digest(paths):
-    digest = hashlib.sha256()
-    for path in paths:
-        with open(path, "rb") as handle:
-            digest.update(handle.read())
-    return digest.hexdigest()
-
-
-def bin_key(soil, classes, variables):
-    """Cache key of the settled bin: soil, the soil and bin inputs given, the deck files."""
+def bin_key(soil, classes, variables, ranks, launcher):
+    """Cache key of the settled bin: soil, the soil and bin inputs given, the deck files,
+    the build (launcher and the libraries it loads) and the number of MPI ranks (the
+    particles' insertion and packing depend on the decomposition)."""
     shaping = {name: value for name, value in variables.items()
                if name in classes["soil"] or name in classes["bin"]}
     files = [soil_file(soil)] + [os.path.join(COMMON_DIR, name) for name in BIN_DECK_FILES]
-    text = json.dumps({"soil": soil, "inputs": shaping, "decks": file_digest(files)}, sort_keys=True)
+    text = json.dumps({"soil": soil, "inputs": shaping, "decks": soil_tools.file_digest(files),
+                       "build": soil_tools.build_digest(launcher), "ranks": int(ranks)}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16], shaping
-
-
-def find_tool(explicit, env_name, name, build_path):
-    """An explicit path, else $env_name, else PATH, else the default build tree."""
-    for candidate in (explicit, os.environ.get(env_name)):
-        if candidate:
-            if not os.access(candidate, os.X_OK):
-                raise TillageError("%s %s is not an executable file" % (name, candidate), 2)
-            return os.path.abspath(candidate)
-    on_path = shutil.which(name)
-    if on_path:
-        return on_path
-    built = os.path.join(REPO_DIR, "build", build_path)
-    if os.access(built, os.X_OK):
-        return built
-    raise TillageError("cannot find %s: pass its path (or set %s)" % (name, env_name), 2)
-
-
-def loop_statistics(lines):
-    """Steps, particle-steps and LIGGGHTS loop wall time (s) summed over the runs of a stage."""
-    steps = particle_steps = seconds = 0.0
-    ranks = 1
-    for line in lines:
-        match = LOOP_LINE.match(line)
-        if match:
-            seconds += float(match.group(1))
-            ranks = int(match.group(2))
-            steps += int(match.group(3))
-            particle_steps += int(match.group(3)) * int(match.group(4))
-    rate = particle_steps / seconds / ranks if seconds > 0 else float("nan")
-    return {"steps": int(steps), "particle_steps": particle_steps, "loop_s": seconds,
-            "particle_steps_per_s_per_rank": rate}
 
 
 def format_duration(seconds):
@@ -196,59 +152,51 @@ def format_duration(seconds):
     return "%d:%02d" % (seconds // 60, seconds % 60)
 
 
+class ProgressReport:
+    """Turns the deck's settling and progress lines into the driver's progress lines."""
+
+    def __init__(self, report):
+        self.report = report
+        self.started = time.time()
+        self.cut_started = None
+        self.last_settling_report = 0.0
+
+    def __call__(self, line):
+        settling = SETTLING_LINE.match(line)
+        progress = PROGRESS_LINE.match(line)
+        if settling and time.time() - self.last_settling_report >= 5.0:  # a line every 5 s at most
+            self.last_settling_report = time.time()
+            self.report("  settling: simulated %.3f s, kinetic energy ratio %.2e (target %s), elapsed %s"
+                        % (float(settling.group(1)), float(settling.group(2)), settling.group(3),
+                           format_duration(time.time() - self.started)))
+        elif progress:
+            now = time.time()
+            if self.cut_started is None:
+                self.cut_started = now
+            percent = float(progress.group(1))
+            elapsed = now - self.cut_started
+            remaining = elapsed * (100.0 - percent) / percent if percent > 0 else float("nan")
+            self.report("  cut %5.1f%% | blade edge %6.3f m | draught %7.1f N | elapsed %s | remaining ~%s"
+                        % (percent, float(progress.group(2)), float(progress.group(3)),
+                           format_duration(now - self.started), format_duration(remaining)))
+        elif line.startswith(("bin:", "bonds:", "time step", "steady draught", "particles:", "WARNING")):
+            self.report("  " + line)
+
+
 def run_deck(soil, stage, variables, workdir, bin_dir, ranks, launcher, log_path, report):
     """Runs one stage of the deck in workdir; returns its screen output lines."""
-    command = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)]
-    if shutil.which("stdbuf"):
-        command += ["stdbuf", "-oL"]  # progress lines arrive as they are printed
-    command += [launcher, "-in", soil_file(soil), "-log", "none",
-                "-var", "examplesDir", EXAMPLES_DIR, "-var", "stage", stage, "-var", "binDir", bin_dir]
-    for name, value in variables.items():
-        command += ["-var", name, str(value)]
-    lines = []
-    started = time.time()
-    cut_started = None
-    last_settling_report = 0.0
-    with open(log_path, "w") as log:
-        log.write("# " + " ".join(command) + "\n")
-        process = subprocess.Popen(command, cwd=workdir, stdout=subprocess.PIPE,
-                                   stderr=subprocess.STDOUT, encoding="utf-8", errors="replace")
-        for line in process.stdout:
-            log.write(line)
-            line = line.rstrip("\n")
-            lines.append(line)
-            settling = SETTLING_LINE.match(line)
-            progress = PROGRESS_LINE.match(line)
-            if settling and time.time() - last_settling_report >= 5.0:  # a line every 5 s at most
-                last_settling_report = time.time()
-                report("  settling: simulated %.3f s, kinetic energy ratio %.2e (target %s), elapsed %s"
-                       % (float(settling.group(1)), float(settling.group(2)), settling.group(3),
-                          format_duration(time.time() - started)))
-            elif progress:
-                now = time.time()
-                if cut_started is None:
-                    cut_started = now
-                percent = float(progress.group(1))
-                elapsed = now - cut_started
-                remaining = elapsed * (100.0 - percent) / percent if percent > 0 else float("nan")
-                report("  cut %5.1f%% | blade edge %6.3f m | draught %7.1f N | elapsed %s | remaining ~%s"
-                       % (percent, float(progress.group(2)), float(progress.group(3)),
-                          format_duration(now - started), format_duration(remaining)))
-            elif line.startswith(("bin:", "bonds:", "time step", "steady draught", "particles:", "WARNING")):
-                report("  " + line)
-        returncode = process.wait()
-    errors = [line for line in lines if "ERROR" in line]
-    if returncode != 0 or errors:
-        detail = "\n".join(errors) if errors else "\n".join(lines[-20:])
-        raise TillageError("LIGGGHTS failed in stage %s (exit code %d); log: %s\n%s"
-                           % (stage, returncode, log_path, detail))
-    return lines
+    deck_variables = dict([("examplesDir", EXAMPLES_DIR), ("stage", stage), ("binDir", bin_dir)],
+                          **variables)
+    command = soil_tools.liggghts_command(launcher, soil_file(soil), ranks, deck_variables,
+                                          line_buffered=True)
+    code, lines = soil_tools.run(command, workdir, log_path, ProgressReport(report))
+    return soil_tools.check_run(code, lines, "in stage %s" % stage, log_path)
 
 
 def cached_bin(soil, classes, variables, ranks, launcher, cache_dir, log_path, report):
-    """Directory of the settled, bonded bin for these inputs, built if missing
-    (its screen output in log_path, and in the cache entry once built)."""
-    key, shaping = bin_key(soil, classes, variables)
+    """Directory of the settled, bonded bin for these inputs, build and rank count,
+    built if missing (its screen output in log_path, and in the cache entry once built)."""
+    key, shaping = bin_key(soil, classes, variables, ranks, launcher)
     entry = os.path.join(cache_dir, "%s-%s" % (soil, key))
     os.makedirs(cache_dir, exist_ok=True)
     # One builder per bin: parallel runs of a calibration wait for each other.
@@ -262,9 +210,12 @@ def cached_bin(soil, classes, variables, ranks, launcher, cache_dir, log_path, r
         build = tempfile.mkdtemp(prefix=os.path.basename(entry) + ".", dir=cache_dir)
         try:
             run_deck(soil, "bin", variables, build, build, ranks, launcher, log_path, report)
+            if not os.path.exists(os.path.join(build, "bin.restart")):
+                raise SoilError("the bin stage wrote no bin.restart; log: %s" % log_path, soil_tools.RUN_FAILURE)
             shutil.copy(log_path, os.path.join(build, "bin.log"))
             with open(os.path.join(build, "inputs.json"), "w") as handle:
-                json.dump({"soil": soil, "inputs": shaping, "ranks": ranks}, handle, indent=1)
+                json.dump({"soil": soil, "inputs": shaping, "ranks": ranks, "launcher": launcher,
+                           "libraries": soil_tools.linked_libraries(launcher)}, handle, indent=1)
             os.rename(build, entry)
         except BaseException:
             shutil.rmtree(build, ignore_errors=True)
@@ -311,12 +262,14 @@ def soil_response(result, classes, variables, solutions, output_dir):
     try:
         import soil_response as response
     except ImportError as missing:
-        raise TillageError("the soil response needs numpy (%s): run with Debian's /usr/bin/python3" % missing)
+        raise SoilError("the soil response needs numpy (%s): install python3-numpy" % missing)
 
     def value(name):
         return float(effective_value(classes, variables, name))
-    with open(os.path.join(result["bin_dir"], "bin_state.in")) as handle:
-        packing = float(re.search(r"^variable corePacking equal (\S+)$", handle.read(), re.M).group(1))
+    state = os.path.join(result["bin_dir"], "bin_state.in")
+    with open(state) as handle:
+        packing = float(soil_tools.last_match(handle.read().splitlines(), CORE_PACKING_LINE,
+                                              "corePacking", state).group(1))
     scene = response.Scene(
         bin_length=value("binLength"), bin_width=value("binWidth"), soil_depth=value("binSoilDepth"),
         diameter=value("particleDiameter"),
@@ -329,7 +282,7 @@ def soil_response(result, classes, variables, solutions, output_dir):
              for model, beta in uee_column(solutions, "beta_N_gamma_deg").items()}
     dump = os.path.join(output_dir, "soil_positions.dump")
     if not os.path.exists(dump):
-        raise TillageError("the cut wrote no %s (examples/common/output.in)" % dump)
+        raise SoilError("the cut wrote no %s (examples/common/output.in)" % dump, soil_tools.RUN_FAILURE)
     try:
         analysis = response.analyse(dump, result["broken_bonds_csv"],
                                     result["output_interval_s"], scene, betas, output_dir, vtk=value("vtk") == 1)
@@ -354,8 +307,7 @@ def plot_forces(series, result, path):
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        raise TillageError("the force plot needs matplotlib: run with Debian's /usr/bin/python3 "
-                           "(package python3-matplotlib)")
+        raise SoilError("the force plot needs matplotlib: install python3-matplotlib")
 
     figure, (forces, bonds) = plt.subplots(2, 1, sharex=True, figsize=(8, 6.5),
                                            gridspec_kw={"height_ratios": [3, 1]})
@@ -406,33 +358,62 @@ def write_broken_bond_vtk(csv_path, vtk_path):
             out.write("%d\n" % modes[row["mode"]])
 
 
+def case_inputs(soil, variables, ranks, reduced):
+    """The inputs given (the reduced scene's, then `variables`) and the deck's input
+    classes; bad input is a SoilError."""
+    if soil not in SOILS:
+        raise SoilError("--soil must be one of %s (got %r)" % (", ".join(SOILS), soil))
+    if int(ranks) < 1:
+        raise SoilError("--ranks must be >= 1 (got %s)" % ranks)
+    given = dict(REDUCED_VARIABLES) if reduced else {}
+    given.update({name: str(value) for name, value in (variables or {}).items()})
+    return given, check_variables(soil, given)
+
+
+def fresh_output_dir(output_dir, soil, reduced):
+    """The case's output folder, without the result or VTK frames of an earlier case."""
+    output_dir = os.path.abspath(output_dir or os.path.join(
+        EXAMPLES_DIR, "output", "%s_soil%s" % (soil, "_reduced" if reduced else "")))
+    os.makedirs(output_dir, exist_ok=True)
+    shutil.rmtree(os.path.join(output_dir, "vtk"), ignore_errors=True)
+    if os.path.exists(os.path.join(output_dir, "result.json")):
+        os.remove(os.path.join(output_dir, "result.json"))
+    return output_dir
+
+
+def cut_summary(lines, log_path):
+    """The numbers of the cut's summary lines (steady draught, bin, particles)."""
+    def numbers(pattern, what):
+        return [float(v) for v in soil_tools.last_match(lines, pattern, "'%s'" % what, log_path).groups()]
+    mean, std, vertical, samples, interval, window_start, window_end = numbers(STEADY_LINE, "steady draught:")
+    if not math.isfinite(mean):
+        raise SoilError("the steady draught is not finite (%s); log: %s" % (mean, log_path), soil_tools.RUN_FAILURE)
+    particles, particle_density, core_density, bin_density = numbers(BIN_LINE, "bin:")
+    return {
+        "draught_mean_N": mean, "draught_std_N": std, "vertical_mean_N": vertical,
+        "steady_samples": int(samples), "output_interval_s": interval,
+        "steady_window_m": [window_start, window_end],
+        "particles": int(particles), "particle_density_kg_m3": particle_density,
+        "bulk_density_core_kg_m3": core_density, "bulk_density_bin_kg_m3": bin_density,
+        "particles_at_end": int(numbers(PARTICLES_LINE, "particles:")[1]),
+    }
+
+
 def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
              output_dir=None, cache_dir=None, reduced=False, report=print):
     """Runs one tillage case and returns a dict of results: the steady draught
     (draught_mean_N, draught_std_N, its window and sample count), vertical
     mean, bulk density, particle counts, UEE draughts, wall times, file paths.
-    Raises TillageError on failure."""
-    if soil not in SOILS:
-        raise TillageError("--soil must be one of %s (got %r)" % (", ".join(SOILS), soil), 2)
-    if int(ranks) < 1:
-        raise TillageError("--ranks must be >= 1 (got %s)" % ranks, 2)
-    given = dict(REDUCED_VARIABLES) if reduced else {}
-    given.update({name: str(value) for name, value in (variables or {}).items()})
-    classes = check_variables(soil, given)
-    launcher = find_tool(launcher, "SOIL_LAUNCHER", "liggghts-soil", "liggghts-soil")
-    blade = find_tool(blade, "SOIL_BLADE", "soil-blade", "src_extension/tools/soil-blade")
-    uee = find_tool(uee, "SOIL_UEE", "soil-uee", "calibration/soil-uee")
-    if not shutil.which("mpirun"):
-        raise TillageError("mpirun is not on PATH (Debian package openmpi-bin)", 2)
-    output_dir = os.path.abspath(output_dir or os.path.join(
-        EXAMPLES_DIR, "output", "%s_soil%s" % (soil, "_reduced" if reduced else "")))
+    Raises soil_tools.SoilError on failure (exit_code 2: bad input or a missing
+    tool; 1: a run failed)."""
+    given, classes = case_inputs(soil, variables, ranks, reduced)
+    launcher = soil_tools.find_tool("launcher", launcher)
+    blade = soil_tools.find_tool("blade", blade)
+    uee = soil_tools.find_tool("uee", uee)
+    soil_tools.mpirun(ranks)  # mpirun is there
+    output_dir = fresh_output_dir(output_dir, soil, reduced)
     cache_dir = os.path.abspath(cache_dir or os.environ.get("SOIL_BIN_CACHE") or
                                 os.path.join(EXAMPLES_DIR, "output", "bins"))
-    os.makedirs(output_dir, exist_ok=True)
-    # No result or VTK frame of an earlier case may pass for this one's.
-    shutil.rmtree(os.path.join(output_dir, "vtk"), ignore_errors=True)
-    if os.path.exists(os.path.join(output_dir, "result.json")):
-        os.remove(os.path.join(output_dir, "result.json"))
     deck_variables = dict(given, soilBlade=blade, soilUee=uee)
 
     started = time.time()
@@ -441,40 +422,22 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
     bin_seconds = time.time() - started
     cut_variables = {name: value for name, value in deck_variables.items() if name not in classes["bin"]}
     cut_started = time.time()
-    lines = run_deck(soil, "cut", cut_variables, output_dir, bin_dir, ranks, launcher,
-                     os.path.join(output_dir, "cut.log"), report)
+    cut_log = os.path.join(output_dir, "cut.log")
+    lines = run_deck(soil, "cut", cut_variables, output_dir, bin_dir, ranks, launcher, cut_log, report)
     cut_seconds = time.time() - cut_started
 
     with open(os.path.join(bin_dir, "bin.log")) as handle:
         bin_lines = handle.read().splitlines()
-    found = {}
-    for line in lines:
-        for name, pattern in (("steady", STEADY_LINE), ("bin", BIN_LINE), ("particles", PARTICLES_LINE)):
-            match = pattern.match(line)
-            if match:
-                found[name] = [float(v) for v in match.groups()]
-    if set(found) != {"steady", "bin", "particles"}:
-        raise TillageError("the cut ran but its summary lines are missing; log: %s"
-                           % os.path.join(output_dir, "cut.log"))
-    mean, std, vertical, samples, interval, window_start, window_end = found["steady"]
     solutions = uee_solutions(uee, classes, given)
-    result = {
+    result = dict(cut_summary(lines, cut_log), **{
         "soil": soil, "reduced": reduced, "variables": given, "ranks": ranks,
-        "draught_mean_N": mean, "draught_std_N": std, "vertical_mean_N": vertical,
-        "steady_samples": int(samples), "output_interval_s": interval,
-        "steady_window_m": [window_start, window_end],
-        "particles": int(found["bin"][0]), "particle_density_kg_m3": found["bin"][1],
-        "bulk_density_core_kg_m3": found["bin"][2], "bulk_density_bin_kg_m3": found["bin"][3],
-        "particles_at_end": int(found["particles"][1]),
         "uee_draught_N": uee_column(solutions, "F_N"), "bin_dir": bin_dir,
         "bin_wall_s": bin_seconds, "cut_wall_s": cut_seconds,
-        "bin_loops": loop_statistics(bin_lines), "cut_loops": loop_statistics(lines),
+        "bin_loops": soil_tools.loop_statistics(bin_lines), "cut_loops": soil_tools.loop_statistics(lines),
         "series_csv": os.path.join(output_dir, "tillage.csv"),
         "broken_bonds_csv": os.path.join(output_dir, "broken.csv"),
         "plot_png": os.path.join(output_dir, "force_history.png"),
-    }
-    if not math.isfinite(mean):
-        raise TillageError("the steady draught is not finite (%s); log: %s" % (mean, os.path.join(output_dir, "cut.log")))
+    })
     plot_forces(read_series(result["series_csv"]), result, result["plot_png"])
     soil_response(result, classes, given, solutions, output_dir)
     if float(effective_value(classes, given, "vtk")) == 1:
@@ -557,15 +520,11 @@ def main(argv=None):
     parser.add_argument("--cache-dir", help="settled bins (default $SOIL_BIN_CACHE or examples/output/bins)")
     parser.add_argument("--reduced", action="store_true", help="the small test scene")
     args = parser.parse_args(argv)
-    try:
-        result = run_case(args.soil, dict(args.var), args.ranks, args.launcher, args.blade, args.uee,
-                          args.output_dir, args.cache_dir, args.reduced)
-    except TillageError as failure:
-        print("run_tillage.py: error: %s" % failure, file=sys.stderr)
-        return failure.exit_code
+    result = run_case(args.soil, dict(args.var), args.ranks, args.launcher, args.blade, args.uee,
+                      args.output_dir, args.cache_dir, args.reduced)
     print(summary(result))
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(soil_tools.run_main("run_tillage.py", main))

@@ -1,35 +1,72 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """A two-point miniature of the K_n calibration on the reduced tillage scene:
 bracket, one root-finding step, CSV, PNG and RESULTS.md written; a second
-invocation reuses every cached run and reports the same numbers."""
-import csv
+invocation reuses every cached run and reports the same numbers. The cache
+key changes with the number of MPI ranks and with the build (a launcher
+that differs by one byte). Bad --var input is one line and exit status 2,
+before any DEM run."""
+import argparse
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
 import decktest
+from decktest import soil_tools
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CALIBRATE = os.path.join(decktest.ROOT, "calibration", "calibrate.py")
+sys.path.insert(0, os.path.dirname(CALIBRATE))
+import calibrate as calibration  # noqa: E402  (its cache keys)
+
+
+def run_calibrate(workdir, *extra):
+    args = [sys.executable, CALIBRATE, "--soil", "coarse", "--reduced", "--cache-dir", os.path.join(workdir, "runs"),
+            "--output-dir", workdir, "--results", os.path.join(workdir, "RESULTS.md")] + list(extra)
+    return soil_tools.run(args, workdir, timeout=900)
 
 
 def calibrate(workdir):
-    args = [sys.executable, os.path.join(ROOT, "calibration", "calibrate.py"), "--soil", "coarse",
-            "--reduced", "--bracket", "1e3", "3e4", "--bracket-points", "2", "--max-iterations", "1",
-            "--jobs", "2", "--cache-dir", os.path.join(workdir, "runs"), "--output-dir", workdir,
-            "--results", os.path.join(workdir, "RESULTS.md")]
-    proc = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8",
-                          errors="replace", timeout=900)
-    print(proc.stdout)
-    decktest.require(proc.returncode in (0, 1), "calibrate.py finished (exit %d)" % proc.returncode)
-    with open(os.path.join(workdir, "calibration_runs.csv")) as handle:
-        return proc.stdout, list(csv.DictReader(handle))
+    code, lines = run_calibrate(workdir, "--bracket", "1e3", "3e4", "--bracket-points", "2",
+                                "--max-iterations", "1", "--jobs", "2")
+    output = "\n".join(lines)
+    print(output)
+    decktest.require(code in (0, 1), "calibrate.py finished (exit %d)" % code)
+    return output, decktest.read_csv(os.path.join(workdir, "calibration_runs.csv"))
+
+
+def check_bad_input(workdir):
+    code, lines = run_calibrate(workdir, "--var", "bladeDepht", "0.1")
+    decktest.require(code == 2 and len(lines) == 1 and
+                     lines[0].startswith("calibrate.py: error: unknown deck variable 'bladeDepht' (known: "),
+                     "calibrate.py --var bladeDepht 0.1: one line, exit 2 (%d): %s" % (code, lines[:3]))
+    decktest.require(not os.path.exists(os.path.join(workdir, "runs")), "no DEM run was started")
+
+
+def run_key(options, stiffness=1e3):
+    runs = calibration.DraughtRuns("coarse", options)
+    return calibration.cache_key("coarse", stiffness, runs.settings)
+
+
+def check_cache_keys(workdir):
+    options = argparse.Namespace(var=[], reduced=True, ranks=1, cache_dir=os.path.join(workdir, "keys"),
+                                 launcher=soil_tools.find_tool("launcher"))
+    one = run_key(options)
+    two = run_key(argparse.Namespace(**dict(vars(options), ranks=2)))
+    changed = os.path.join(workdir, "liggghts-soil")
+    shutil.copy(options.launcher, changed)
+    with open(changed, "ab") as handle:
+        handle.write(b"\0")
+    other_build = run_key(argparse.Namespace(**dict(vars(options), launcher=changed)))
+    decktest.require(len({one, two, other_build}) == 3 and run_key(options) == one,
+                     "calibration cache keys: 1 rank %s, 2 ranks %s, a launcher one byte longer %s; "
+                     "the same inputs give the same key" % (one, two, other_build))
 
 
 def test():
     workdir = tempfile.mkdtemp(prefix="soil-calibration-mini-")
+    check_bad_input(workdir)
+    check_cache_keys(workdir)
     first_output, first = calibrate(workdir)
     decktest.require(2 <= len(first) <= 3, "%d DEM runs (2 bracket points + at most 1 step)" % len(first))
     draughts = [float(r["draught_mean_N"]) for r in first]
@@ -45,8 +82,7 @@ def test():
     decktest.require(all(r["cached"] == "1" for r in second), "second invocation reuses every cached run")
     decktest.require([r["draught_mean_N"] for r in second] == [r["draught_mean_N"] for r in first],
                      "second invocation reports the same draughts")
-    if not os.environ.get("SOIL_KEEP_TEST_OUTPUT"):
-        shutil.rmtree(workdir, ignore_errors=True)
+    decktest.cleanup(workdir)
 
 
 if __name__ == "__main__":

@@ -6,8 +6,10 @@
   shear        a sheared bond breaks at F = tau_c * A: c for every rule without
                compression, and for mohr_coulomb c + sigma_n tan(phi) at three
                compressive stresses set by a prescribed approach (within 1%);
-  bad_inputs   invalid soil properties and settings stop the run with our
-               message.
+  bad_inputs   invalid soil properties, settings and rule names stop the run
+               with our message.
+The rule goes to the deck by name (-var bondStrengthRule), which maps it to
+the model's settings through examples/common/strength_rule.in.
 Usage: check_soil_strength.py tension|shear|bad_inputs"""
 import concurrent.futures
 import math
@@ -28,13 +30,6 @@ FRICTION_ANGLE = 35.0      # degrees
 # strength here), so this is far inside the 1% the issue asks for.
 TOLERANCE = 1e-3
 
-RULE_SETTINGS = {
-    "tension_cutoff": "tension_cutoff on mohr_coulomb off",
-    "cohesion": "tension_cutoff off mohr_coulomb off",
-    "mohr_coulomb": "tension_cutoff on mohr_coulomb on",
-}
-
-
 def cot(degrees):
     return 1.0 / math.tan(math.radians(degrees))
 
@@ -47,7 +42,7 @@ def run_break(rule, shear, strength, approach=0.0, cohesion=COHESION,
               friction_angle=FRICTION_ANGLE, extra=None):
     """Runs one two-sphere break; returns (bond loads at the last intact step,
     broken-bond log row). `strength` (Pa) only sizes the run."""
-    variables = {"strengthRule": RULE_SETTINGS[rule], "shear": int(shear), "approach": approach,
+    variables = {"bondStrengthRule": rule, "shear": int(shear), "approach": approach,
                  "cohesion": cohesion, "frictionAngle": friction_angle,
                  "loadSteps": int(1.2 * strength / BOND_STIFFNESS / STEP_MOTION) + 100}
     if extra:
@@ -151,14 +146,16 @@ BAD_INPUTS = [
     ({"extraProperty": property_command("soilTensileStrength", -5.0)},
      TYPE_PAIR + "soilTensileStrength must be > 0 (Pa)"),
     ({"extraProperty": property_command("soilTensileStrength", 1500.0),
-      "strengthRule": RULE_SETTINGS["cohesion"]},
+      "bondStrengthRule": "cohesion"},
      TYPE_PAIR + "soilTensileStrength is not used by the cohesion rule"),
     ({"extraProperty": property_command("bondNormalStrength", 3000.0)},
      "remove the fix property/global bondNormalStrength (one source of truth)"),
     ({"extraProperty": property_command("bondShearStrength", 3000.0)},
      "remove the fix property/global bondShearStrength (one source of truth)"),
-    ({"strengthRule": "tension_cutoff off mohr_coulomb on"},
+    ({"bondRuleSettings": "tension_cutoff off mohr_coulomb on"},
      "cohesion parallel_bond/soil: 'mohr_coulomb on' needs 'tension_cutoff on'"),
+    ({"bondStrengthRule": "coulomb"},
+     "ERROR: bondStrengthRule = coulomb is not a strength rule (valid: tension_cutoff, cohesion, mohr_coulomb)"),
     # Missing properties: LIGGGHTS' own message names the property.
     ({"extraProperty": "unfix soilC"},
      "Could not locate a fix/property storing value(s) for soilCohesion"),

@@ -14,24 +14,24 @@
     breaks) positive, finite and within BREAK_REACH_DEPTHS working depths; the CSVs and PNGs written, the
     summary lines printed;
   - a second case that changes only the blade speed reuses the cached bin.
-Bad input (a negative working depth, an unknown variable) fails with a
-message naming the variable, through the driver and through the deck itself.
-Tools from the environment: SOIL_LAUNCHER, SOIL_BLADE, SOIL_UEE. The driver
-runs under Debian's /usr/bin/python3, which has matplotlib for its plot."""
+Bad input (a negative working depth, an unknown variable, a non-number, an
+unknown strength rule, a launcher that is not executable) fails with a message
+naming the input and the driver's exit status (2 for the driver's own checks,
+1 for the deck's), through the driver and through the deck itself; a cut
+whose summary line is missing is a message, not a traceback. Tools as
+examples/soil_tools.py finds them (CTest sets SOIL_LAUNCHER, SOIL_BLADE,
+SOIL_UEE); the driver runs under this test's Python, which has matplotlib."""
 import csv
 import json
 import math
 import os
-import subprocess
 import sys
 import tempfile
 
 import decktest
+from decktest import soil_tools
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DRIVER = os.path.join(ROOT, "examples", "run_tillage.py")
-DRIVER_PYTHON = "/usr/bin/python3" if os.access("/usr/bin/python3", os.X_OK) else sys.executable
-sys.path.insert(0, os.path.join(ROOT, "examples"))
+DRIVER = os.path.join(decktest.ROOT, "examples", "run_tillage.py")
 import run_tillage  # noqa: E402  (its tables; the runs go through the command line)
 
 # The failure zone of a blade reaches about one working depth ahead and aside
@@ -45,12 +45,13 @@ PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 def driver(output_dir, cache_dir, *extra, ranks=RANKS):
     """Runs run_tillage.py --soil coarse --reduced; returns (exit code, screen text)."""
-    command = [DRIVER_PYTHON, DRIVER, "--soil", "coarse", "--reduced", "--ranks", str(ranks),
-               "--launcher", os.environ["SOIL_LAUNCHER"], "--blade", os.environ["SOIL_BLADE"],
-               "--uee", os.environ["SOIL_UEE"], "--output-dir", output_dir, "--cache-dir", cache_dir]
-    proc = subprocess.run(command + list(extra), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                          encoding="utf-8", errors="replace", timeout=600)
-    return proc.returncode, proc.stdout
+    command = [sys.executable, DRIVER, "--soil", "coarse", "--reduced", "--ranks", str(ranks),
+               "--blade", soil_tools.find_tool("blade"), "--uee", soil_tools.find_tool("uee"),
+               "--output-dir", output_dir, "--cache-dir", cache_dir]
+    if "--launcher" not in extra:
+        command += ["--launcher", soil_tools.find_tool("launcher")]
+    code, lines = soil_tools.run(command + list(extra), decktest.ROOT, timeout=600)
+    return code, "\n".join(lines)
 
 
 def run_case(output_dir, cache_dir, *extra):
@@ -106,21 +107,37 @@ def check_soil_response(result, screen):
                      "the summary prints furrow width, disturbed area and rupture distance (DEM and UEE)")
 
 
+BAD_INPUTS = (
+    (["--var", "bladeDepth", "-0.1"], 2, "error: bladeDepth = -0.1 m is outside its valid range"),
+    (["--var", "bladeDepht", "0.1"], 2, "unknown deck variable 'bladeDepht'"),
+    (["--var", "bladeRakeAngle", "steep"], 2, "--var bladeRakeAngle steep: a number is needed"),
+    (["--var", "bondStrengthRule", "coulomb"], 2,
+     "error: bondStrengthRule = coulomb is not a strength rule (valid: tension_cutoff, cohesion, mohr_coulomb)"),
+    (["--launcher", run_tillage.soil_file("coarse")], 2,
+     "error: --launcher %s is not an executable file" % run_tillage.soil_file("coarse")),
+)
+
+
 def check_bad_input(workdir):
-    for extra, expected in ((["--var", "bladeDepth", "-0.1"], "bladeDepth = -0.1 m is outside its valid range"),
-                            (["--var", "bladeDepht", "0.1"], "unknown deck variable 'bladeDepht'"),
-                            (["--var", "bladeRakeAngle", "steep"], "--var bladeRakeAngle steep: a number is needed")):
+    for extra, status, expected in BAD_INPUTS:
         code, text = driver(os.path.join(workdir, "bad"), os.path.join(workdir, "bad-bins"), *extra, ranks=1)
-        decktest.require(code != 0 and expected in text,
-                         "driver with %s fails with %r (exit %d)" % (" ".join(extra), expected, code))
-    deck = subprocess.run(["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "1",
-                           os.environ["SOIL_LAUNCHER"], "-in", os.path.join(ROOT, "examples", "coarse_soil", "soil.in"),
-                           "-log", "none", "-var", "examplesDir", os.path.join(ROOT, "examples"),
-                           "-var", "bladeDepth", "-0.1"],
-                          cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8",
-                          timeout=120)
-    decktest.require(deck.returncode != 0 and "ERROR: bladeDepth = -0.1 m is outside its valid range" in deck.stdout,
+        decktest.require(code == status and expected in text and "Traceback" not in text,
+                         "driver with %s fails with %r, exit %d (%d), no traceback"
+                         % (" ".join(extra), expected, status, code))
+    command = soil_tools.liggghts_command(
+        soil_tools.find_tool("launcher"), os.path.join(decktest.ROOT, "examples", "coarse_soil", "soil.in"), 1,
+        {"examplesDir": os.path.join(decktest.ROOT, "examples"), "bladeDepth": -0.1})
+    _, lines = soil_tools.run(command, workdir, timeout=120)
+    decktest.require(any(line.startswith("ERROR: bladeDepth = -0.1 m is outside its valid range") for line in lines),
                      "the deck run by hand with bladeDepth -0.1 stops with an ERROR naming bladeDepth")
+    try:
+        run_tillage.cut_summary(["bin: 10 particles"], "cut.log")
+        missing = None
+    except soil_tools.SoilError as failure:
+        missing = failure
+    decktest.require(missing is not None and str(missing) == "no 'steady draught:' line in cut.log"
+                     and missing.exit_code == 1,
+                     "a cut without its steady-draught line is the message %r, exit status 1" % str(missing))
 
 
 def test():

@@ -2,19 +2,25 @@
 """Runs LIGGGHTS decks through one of the extension's entry points and reads
 what they write. Entry points:
   launcher  liggghts-soil (our launcher)
-  preload   /usr/bin/liggghts with LD_PRELOAD=libliggghts_soil_preload.so
+  preload   Debian's liggghts with LD_PRELOAD=libliggghts_soil_preload.so
   overlay   liggghts-soil-overlay (LIGGGHTS built from source with src_extension)
-Paths come from the environment CTest sets (SOIL_LAUNCHER, SOIL_PRELOAD_LIBRARY,
-SOIL_STOCK_LIGGGHTS, SOIL_OVERLAY)."""
-import csv
+The tools are found as examples/soil_tools.py finds them; CTest sets their
+environment variables (SOIL_LAUNCHER, SOIL_PRELOAD_LIBRARY, SOIL_STOCK_LIGGGHTS,
+SOIL_OVERLAY, SOIL_BLADE, SOIL_UEE)."""
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
-DECK_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "decks")
+TESTS_DIR = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(TESTS_DIR)
+sys.path.insert(0, os.path.join(ROOT, "examples"))
+import soil_tools  # noqa: E402  (examples/soil_tools.py)
+
+DECK_DIR = os.path.join(TESTS_DIR, "decks")
 ENTRY_POINTS = ("launcher", "preload", "overlay")
+read_table = soil_tools.read_table
+read_csv = soil_tools.read_csv
 
 
 class DeckFailure(AssertionError):
@@ -27,20 +33,16 @@ def entry_points_available():
 
 
 def command(entry, ranks):
-    env = dict(os.environ)
-    if entry == "launcher":
-        exe = [os.environ["SOIL_LAUNCHER"]]
-    elif entry == "preload":
-        exe = [os.environ.get("SOIL_STOCK_LIGGGHTS", "/usr/bin/liggghts")]
-        env["LD_PRELOAD"] = os.environ["SOIL_PRELOAD_LIBRARY"]
-    elif entry == "overlay":
-        exe = [os.environ["SOIL_OVERLAY"]]
-    else:
+    """(mpirun prefix and executable, environment) of an entry point."""
+    if entry not in ENTRY_POINTS:
         raise ValueError("unknown entry point " + entry)
-    mpi = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)]
+    env = dict(os.environ)
+    exported = ()
     if entry == "preload":
-        mpi += ["-x", "LD_PRELOAD"]
-    return mpi + exe, env
+        env["LD_PRELOAD"] = soil_tools.find_tool("preload")
+        exported = ("LD_PRELOAD",)
+    exe = soil_tools.find_tool({"launcher": "launcher", "preload": "stock", "overlay": "overlay"}[entry])
+    return soil_tools.mpirun(ranks, exported) + [exe], env
 
 
 def run(deck, variables=None, entry="launcher", ranks=1, timeout=600, expect_error=None,
@@ -51,46 +53,21 @@ def run(deck, variables=None, entry="launcher", ranks=1, timeout=600, expect_err
     workdir = workdir_from or tempfile.mkdtemp(
         prefix="soil-%s-%s-np%d-" % (deck.split(".")[0], entry, ranks))
     exe, env = command(entry, ranks)
-    args = exe + ["-in", os.path.join(DECK_DIR, deck), "-log", "log.liggghts",
-                  "-var", "deckdir", DECK_DIR]
+    args = exe + ["-in", os.path.join(DECK_DIR, deck), "-log", "log.liggghts", "-var", "deckdir", DECK_DIR]
     for name, value in (variables or {}).items():
         args += ["-var", name, str(value)]
-    proc = subprocess.run(args, cwd=workdir, env=env, stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT, encoding="utf-8", errors="replace",
-                          timeout=timeout)
+    code, lines = soil_tools.run(args, workdir, env=env, timeout=timeout)
+    screen = "\n".join(lines)
     if expect_error is not None:
-        if proc.returncode == 0 and "ERROR" not in proc.stdout:
+        if code == 0 and not soil_tools.error_lines(lines):
             raise DeckFailure("%s ran although it should fail with %r" % (deck, expect_error))
-        if expect_error not in proc.stdout:
+        if expect_error not in screen:
             raise DeckFailure("%s failed without the expected message %r:\n%s"
-                              % (deck, expect_error, proc.stdout[-3000:]))
+                              % (deck, expect_error, screen[-3000:]))
         return workdir
-    if proc.returncode != 0 or "ERROR" in proc.stdout:
-        raise DeckFailure("%s failed (%s, %d ranks, rc %d):\n%s"
-                          % (deck, entry, ranks, proc.returncode, proc.stdout[-4000:]))
+    if code != 0 or soil_tools.error_lines(lines):
+        raise DeckFailure("%s failed (%s, %d ranks, rc %d):\n%s" % (deck, entry, ranks, code, screen[-4000:]))
     return workdir
-
-
-def read_table(path):
-    """Whitespace- or comma-separated numeric table with a '#' header line."""
-    with open(path) as handle:
-        text = handle.read().splitlines()
-    header = None
-    rows = []
-    for line in text:
-        if line.startswith("#"):
-            header = line.lstrip("#").replace(",", " ").split()
-            continue
-        if line.strip():
-            rows.append([float(x) for x in line.replace(",", " ").split()])
-    if header is None:
-        raise DeckFailure("%s has no header line" % path)
-    return {name: [row[k] for row in rows] for k, name in enumerate(header)}
-
-
-def read_csv(path):
-    with open(path) as handle:
-        return list(csv.DictReader(handle))
 
 
 def require(condition, message):
@@ -103,7 +80,7 @@ def main(test):
     """Runs test() and turns a failure into a non-zero exit with its message."""
     try:
         test()
-    except DeckFailure as failure:
+    except (DeckFailure, soil_tools.SoilError) as failure:
         print("FAILED:", failure)
         sys.exit(1)
 
