@@ -25,8 +25,9 @@ namespace {
 const char *const kUsage = "fix ID group-ID parallel_bond/vtk N file_prefix";
 
 // The per-line values, in the order of the file's CellData arrays.
-const char *const kCellArrays[] = {"normal_force_N", "shear_force_N", "sigma_ratio", "tau_ratio"};
-const int kCellArrayCount = 4;
+const char *const kCellArrays[] = {"normal_force_N", "shear_force_N", "sigma_ratio", "tau_ratio",
+                                   "strength_factor"};
+const int kCellArrayCount = 5;
 
 FILE *openForWriting(Error *error, const std::string &path)
 {
@@ -51,7 +52,7 @@ std::string baseName(const std::string &path)
 }  // namespace
 
 FixParallelBondVtk::FixParallelBondVtk(LAMMPS *lmp, int narg, char **arg)
-  : Fix(lmp, narg, arg), pair(NULL), bondFix(NULL), historyOffset(-1)
+  : Fix(lmp, narg, arg), pair(NULL), bondFix(NULL), historyOffset(-1), strengthFactorOffset(-1)
 {
   if (narg != 5) {
     char message[256];
@@ -85,6 +86,8 @@ void FixParallelBondVtk::init()
                       "or 'cohesion parallel_bond/soil', and fix parallel_bond/create");
   // The cohesion model publishes where its state lies in the pair's history.
   historyOffset = static_cast<PairGranProxy *>(pair)->get_history_offset("parallel_bond");
+  strengthFactorOffset =
+      static_cast<PairGranProxy *>(pair)->get_history_offset("parallel_bond_strength_factor");
   if (historyOffset < 0)
     error->all(FLERR, "fix parallel_bond/vtk: the pair style has no parallel-bond history");
 }
@@ -139,8 +142,10 @@ void FixParallelBondVtk::collectBonds(std::vector<BondLine> &lines)
       const soilbond::BondGeometry geometry =
           soilbond::makeBondGeometry(p.bondRadiusMultiplier, radius[a], radius[b]);
       const soilbond::RimStresses stress = soilbond::rimStresses(state, geometry);
+      const double factor =
+          strengthFactorOffset >= 0 ? history[dnum * jj + strengthFactorOffset] : 1.0;
       // Compression does not fail a bond (σ ratio 0); it raises the Mohr–Coulomb τ̄_c.
-      const double shearStrength = p.strength.bondShearStrength +
+      const double shearStrength = factor * p.strength.bondShearStrength +
                                    std::max(0.0, -stress.axial) * p.strength.bondShearFriction;
       BondLine line;
       line.tagA = tag[a];
@@ -150,8 +155,9 @@ void FixParallelBondVtk::collectBonds(std::vector<BondLine> &lines)
       line.normalForce = -state.normalForce;
       line.shearForce = soilbond::norm(state.shearForce);
       line.sigmaRatio =
-          std::max(0.0, stress.axial + stress.bending) / p.strength.bondNormalStrength;
+          std::max(0.0, stress.axial + stress.bending) / (factor * p.strength.bondNormalStrength);
       line.tauRatio = (stress.shear + stress.twist) / shearStrength;
+      line.strengthFactor = factor;
       lines.push_back(line);
     }
   }
@@ -203,7 +209,8 @@ void FixParallelBondVtk::writePiece(const std::vector<BondLine> &lines) const
     fprintf(file, "<DataArray type=\"Float64\" Name=\"%s\" format=\"ascii\">\n", kCellArrays[c]);
     for (size_t k = 0; k < n; k++) {
       const BondLine &l = lines[k];
-      const double values[] = {l.normalForce, l.shearForce, l.sigmaRatio, l.tauRatio};
+      const double values[] = {l.normalForce, l.shearForce, l.sigmaRatio, l.tauRatio,
+                               l.strengthFactor};
       fprintf(file, "%.12g\n", values[c]);
     }
     fprintf(file, "</DataArray>\n");

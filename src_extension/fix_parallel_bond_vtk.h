@@ -35,6 +35,7 @@ class FixParallelBondVtk : public Fix {
     double shearForce;    // |F̄_s| (N)
     double sigmaRatio;    // σ_max/σ̄_c (-), tensile peak stress over normal strength
     double tauRatio;      // τ_max/τ̄_c (-), shear peak stress over shear strength
+    double strengthFactor;  // the bond's own factor on σ̄_c and c̄ (-); 1 without scatter
   };
   void collectBonds(std::vector<BondLine> &lines);
   void writePiece(const std::vector<BondLine> &lines) const;
@@ -45,6 +46,7 @@ class FixParallelBondVtk : public Fix {
   class PairGran *pair;
   class FixParallelBondCreate *bondFix;
   int historyOffset;                // of the bond state in the pair's contact history
+  int strengthFactorOffset;         // of the bond's strength factor; -1: no strength scatter
   std::vector<double> writtenTimes; // (s) of the frames so far, with their steps below
   std::vector<int> writtenSteps;
 };

@@ -41,6 +41,8 @@ class ParallelBondCohesion : public CohesionModelBase {
     : CohesionModelBase(lmp, hsetup, cmb), strengthSource(source), modelName(modelName),
       isWall(cmb->is_wall()), historyOffset(-1), bending(true), twisting(true),
       criticalTimeStepError(true), breakAtReach(false), tensionCutoff(true), mohrCoulomb(false),
+      scatterCovSetting(0.0), weibullModulusSetting(0.0), scatterSeedSetting(0.0),
+      scatter(soilbond::StrengthScatterParameters()), strengthFactorSlot(-1),
       ntypes(0), applyForces(true), bondFix(NULL), creating(false), dormantGroupBit(0),
       reachGuardSq(0.0),
       stepTime(0.0)
@@ -62,13 +64,37 @@ class ParallelBondCohesion : public CohesionModelBase {
     settings.registerOnOff("twisting", twisting, true);
     settings.registerOnOff("critical_timestep_error", criticalTimeStepError, true);
     settings.registerOnOff("break_at_reach", breakAtReach, false);
+    // 0 is "no scatter" (LIGGGHTS' model settings are on/off, yes/no or numbers).
+    settings.registerDoubleSetting("strength_scatter_cov", scatterCovSetting, 0.0);
+    settings.registerDoubleSetting("strength_weibull_modulus", weibullModulusSetting, 0.0);
+    settings.registerDoubleSetting("strength_scatter_seed", scatterSeedSetting, 0.0);
     if (strengthSource == STRENGTH_FROM_SOIL_PROPERTIES) {
       settings.registerOnOff("tension_cutoff", tensionCutoff, true);
       settings.registerOnOff("mohr_coulomb", mohrCoulomb, false);
     }
   }
 
-  void postSettings(IContactHistorySetup *, ContactModelBase *) {}
+  // The strength factor gets its history value only with scatter on: off stores and moves nothing.
+  void postSettings(IContactHistorySetup *hsetup, ContactModelBase *cmb)
+  {
+    if (isWall) return;
+    if (scatterCovSetting != 0.0 && weibullModulusSetting != 0.0)
+      failSetting("strength_scatter_cov and strength_weibull_modulus exclude each other: give one");
+    scatter.distribution = scatterCovSetting != 0.0 ? soilbond::StrengthScatter::Normal
+                           : weibullModulusSetting != 0.0 ? soilbond::StrengthScatter::Weibull
+                                                          : soilbond::StrengthScatter::None;
+    scatter.coefficientOfVariation = scatterCovSetting;
+    scatter.weibullModulus = weibullModulusSetting;
+    const bool integralSeed = scatterSeedSetting >= 1.0 && scatterSeedSetting <= 2147483647.0 &&
+                              scatterSeedSetting == std::floor(scatterSeedSetting);
+    scatter.seed = integralSeed ? static_cast<long>(scatterSeedSetting) : 0;
+    const char *problem = soilbond::validateStrengthScatter(scatter);
+    if (problem) failSetting(problem);
+    if (scatter.distribution == soilbond::StrengthScatter::None) return;
+    const int offset = hsetup->add_history_value("parallelBondStrengthFactor", "0");
+    cmb->add_history_offset("parallel_bond_strength_factor", offset);
+    strengthFactorSlot = offset - historyOffset;
+  }
 
   void connectToProperties(PropertyRegistry &registry)
   {
@@ -137,10 +163,10 @@ class ParallelBondCohesion : public CohesionModelBase {
   void endPass(SurfacesIntersectData &, ForceData &, ForceData &)
   {
     if (isWall || pendingBonds.empty()) return;
-    if (bending)
-      twisting ? advancePendingBonds<true, true>() : advancePendingBonds<true, false>();
+    if (strengthFactorSlot >= 0)
+      advancePendingBondsWithScatter<true>();
     else
-      twisting ? advancePendingBonds<false, true>() : advancePendingBonds<false, false>();
+      advancePendingBondsWithScatter<false>();
   }
 
   void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &iForces, ForceData &jForces)
@@ -238,6 +264,13 @@ class ParallelBondCohesion : public CohesionModelBase {
 
   bool propertyDefined(const char *name) { return findPairProperty(name) != NULL; }
 
+  void failSetting(const char *problem)
+  {
+    char message[512];
+    snprintf(message, sizeof(message), "%s: %s", modelName, problem);
+    error->all(FLERR, message);
+  }
+
   void failForTypePair(const char *problem, int a, int b)
   {
     char message[512];
@@ -306,9 +339,10 @@ class ParallelBondCohesion : public CohesionModelBase {
   }
 
   // Widens LIGGGHTS' contact distance factor to the furthest an intact bond reaches: created at up
-  // to (1 + G)(r_i + r_j), stretched until the axial stress alone breaks it (σ̄_c/k̄_n), relative
-  // to the smallest pair, but never more than kMaxStretchAllowance: a bond that still stretches
-  // further meets the run-time guard in updateBond instead of widening every pair's reach.
+  // to (1 + G)(r_i + r_j), stretched until the axial stress alone breaks it (σ̄_c/k̄_n, times the
+  // scatter's high strength factor), relative to the smallest pair, but never more than
+  // kMaxStretchAllowance: a bond that still stretches further meets the run-time guard in
+  // advancePendingBonds instead of widening every pair's reach.
   void registerReach()
   {
     double minRadius = 1e300;
@@ -320,6 +354,7 @@ class ParallelBondCohesion : public CohesionModelBase {
       for (int b = 1; b <= ntypes; b++)
         stretchAllowance = std::max(stretchAllowance, soilbond::maxIntactStretch(pairParameters(a, b)) /
                                                           (2.0 * minRadius));
+    stretchAllowance *= soilbond::highStrengthFactor(scatter);
     if (stretchAllowance > kMaxStretchAllowance) stretchAllowance = kMaxStretchAllowance;
     const FixParallelBondCreate *fix = static_cast<FixParallelBondCreate *>(
         modify->find_fix_style("parallel_bond/create", 0));
@@ -411,6 +446,9 @@ class ParallelBondCohesion : public CohesionModelBase {
     const int a = tag[data.i] < tag[data.j] ? data.i : data.j;
     const int b = a == data.i ? data.j : data.i;
     soilbond::createBond(kinematics(a), kinematics(b)).toHistory(history);
+    // A pure function of the IDs: the same on every rank, and again for a restored dormant bond.
+    if (strengthFactorSlot >= 0)
+      history[strengthFactorSlot] = soilbond::bondStrengthFactor(scatter, tag[a], tag[b]);
     if (creating && a < atom->nlocal) bondFix->recordCreatedBond();
   }
 
@@ -420,7 +458,16 @@ class ParallelBondCohesion : public CohesionModelBase {
     return k;
   }
 
-  template <bool kBending, bool kTwisting>
+  template <bool kScatter>
+  void advancePendingBondsWithScatter()
+  {
+    if (bending)
+      twisting ? advancePendingBonds<true, true, kScatter>() : advancePendingBonds<true, false, kScatter>();
+    else
+      twisting ? advancePendingBonds<false, true, kScatter>() : advancePendingBonds<false, false, kScatter>();
+  }
+
+  template <bool kBending, bool kTwisting, bool kScatter>
   void advancePendingBonds()
   {
     PairGran *pair = static_cast<PairGran *>(force->pair);
@@ -429,6 +476,7 @@ class ParallelBondCohesion : public CohesionModelBase {
     double **f = atom->f, **torque = atom->torque;
     const int nlocal = atom->nlocal;
     const double dt = stepTime, guardSq = reachGuardSq;
+    const int factorSlot = strengthFactorSlot;
     const soilbond::BondParameters *typePairs = &parameters[0];
     const int typeStride = ntypes + 1;
     for (size_t k = 0; k < pendingBonds.size(); k++) {
@@ -440,8 +488,10 @@ class ParallelBondCohesion : public CohesionModelBase {
       const soilbond::BondGeometry geometry = soilbond::makeBondGeometry(
           params.bondRadiusMultiplier, kinematicsA.radius, kinematicsB.radius);
       soilbond::BondState state = soilbond::BondState::fromHistory(bond.history);
+      // Without scatter the constant 1: the kernel's strength products fold away.
+      const double strengthFactor = kScatter ? bond.history[factorSlot] : 1.0;
       soilbond::BondLoads loads = soilbond::advanceBond<kBending, kTwisting>(
-          state, params, geometry, dt, kinematicsA, kinematicsB);
+          state, params, geometry, dt, kinematicsA, kinematicsB, strengthFactor);
       if (loads.nonFinite) failNonFinite(kinematicsA, kinematicsB, bond.a, bond.b);
       // After the kernel: a bond it broke in tension never meets the guard.
       const double radiusSum = kinematicsA.radius + kinematicsB.radius;
@@ -526,6 +576,9 @@ class ParallelBondCohesion : public CohesionModelBase {
   bool criticalTimeStepError;  // off: a time step above critical only warns
   bool breakAtReach;           // on: a bond about to leave the reach breaks (mode reach), no error
   bool tensionCutoff, mohrCoulomb;  // strength rule of parallel_bond/soil
+  double scatterCovSetting, weibullModulusSetting, scatterSeedSetting;  // settings as given
+  soilbond::StrengthScatterParameters scatter;
+  int strengthFactorSlot;  // of the strength factor, relative to the bond state; -1: no scatter
   int ntypes;
   std::vector<soilbond::BondParameters> parameters;  // per type pair
   // An intact bond met in the pair loop, advanced in endPass. A is the lower-tag atom.

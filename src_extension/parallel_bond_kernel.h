@@ -19,8 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstddef>
-#include <cstring>
+#include <cstdint>
 
 // The per-step path is inlined whole into the host; what runs once per bond stays out of it.
 #if defined(__GNUC__)
@@ -117,8 +116,9 @@ inline const char* validateBondParameters(const BondParameters& p) {
 }
 
 // Largest increase of centre distance d − d0 an intact bond can have (m): there the axial stress
-// alone reaches the normal strength, and bending only adds to it. A host sizes the neighbour reach
-// of bonded pairs with it.
+// alone reaches the normal strength, and bending only adds to it (times the bond's strength factor,
+// see bondStrengthFactor). The LIGGGHTS adapter widens the pairs' neighbour reach by it, capped; a
+// bond stretched beyond the reach meets the adapter's run-time guard, not the kernel.
 inline double maxIntactStretch(const BondParameters& p) {
   return p.strength.bondNormalStrength / p.bondNormalStiffness;
 }
@@ -209,11 +209,100 @@ inline BondState createBond(const ParticleKinematics& a, const ParticleKinematic
   return s;
 }
 
-// Marks the bond broken and clears its loads (also for a host that breaks a bond whose partner is
-// about to leave its neighbour reach).
+// Marks the bond broken and clears its loads.
 inline void breakBond(BondState& s) {
   s = BondState();
   s.status = BondStatus::Broken;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Per-bond strength scatter
+//
+// Each bond may carry a strength factor f that multiplies both its normal strength σ̄_c and the
+// cohesion part c̄ of its shear strength (the Mohr–Coulomb friction tan φ̄ is not scattered). One
+// factor for both, not two independent ones: the soil rules derive both strengths from the one
+// cohesion c, so a weaker bond is weaker in both and keeps its type pair's σ̄_c/c̄. The factor is a
+// pure function of the seed and the two atom IDs (smaller first), so every MPI rank draws the same
+// value for a bond, and a bond created again (dormant bonds) gets the same value.
+//   Normal(cov):  f = 1 + cov·z, z standard normal (Box–Muller), drawn again while f ≤ 0. The
+//                 truncation raises the mean to 1 + cov·φ(1/cov)/Φ(1/cov) (φ, Φ the standard
+//                 normal density and distribution): 1.00046 at cov 0.3, 1.0276 at cov 0.5.
+//   Weibull(m):   f = (−ln u)^(1/m) / Γ(1 + 1/m), u uniform in (0, 1): mean exactly 1,
+//                 cov = √(Γ(1 + 2/m)/Γ(1 + 1/m)² − 1), standard deviation of ln f = π/(m√6).
+
+enum class StrengthScatter { None, Normal, Weibull };
+
+struct StrengthScatterParameters {
+  StrengthScatter distribution;
+  double coefficientOfVariation;  // normal: 0 < cov ≤ 0.5 (–)
+  double weibullModulus;          // Weibull: m ≥ 1 (–)
+  long seed;                      // 1 ≤ seed ≤ 2147483647
+};
+
+// Message for the first invalid value (naming the setting), or nullptr when all are valid.
+inline const char* validateStrengthScatter(const StrengthScatterParameters& s) {
+  switch (s.distribution) {
+    case StrengthScatter::None: return nullptr;
+    case StrengthScatter::Normal:
+      if (!(s.coefficientOfVariation > 0.0 && s.coefficientOfVariation <= 0.5))
+        return "strength_scatter_cov must be in (0, 0.5]";
+      break;
+    case StrengthScatter::Weibull:
+      if (!(s.weibullModulus >= 1.0)) return "strength_weibull_modulus must be >= 1";
+      break;
+  }
+  if (!(s.seed >= 1 && s.seed <= 2147483647L))
+    return "strength_scatter_seed must be an integer in [1, 2147483647]";
+  return nullptr;
+}
+
+namespace detail {
+
+// SplitMix64's output function (Steele, Lea & Flood 2014): a bijective mix of 64 bits.
+inline std::uint64_t mixBits(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// The k-th uniform number of a bond's stream, in (0, 1): 53 random bits, never 0 or 1 (logarithms).
+inline double bondUniform(std::uint64_t bondKey, std::uint64_t k) {
+  return (static_cast<double>(mixBits(bondKey + k) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+}
+
+}  // namespace detail
+
+// The bond's strength factor (–); 1 without scatter. idA, idB: the two atom IDs, in either order.
+inline double bondStrengthFactor(const StrengthScatterParameters& s, long idA, long idB) {
+  if (s.distribution == StrengthScatter::None) return 1.0;
+  const std::uint64_t lower = static_cast<std::uint64_t>(std::min(idA, idB));
+  const std::uint64_t upper = static_cast<std::uint64_t>(std::max(idA, idB));
+  const std::uint64_t key =
+      detail::mixBits(detail::mixBits(detail::mixBits(static_cast<std::uint64_t>(s.seed)) ^ lower) ^ upper);
+  if (s.distribution == StrengthScatter::Weibull) {
+    const double m = s.weibullModulus;
+    return std::pow(-std::log(detail::bondUniform(key, 0)), 1.0 / m) / std::tgamma(1.0 + 1.0 / m);
+  }
+  for (std::uint64_t k = 0;; k += 2) {
+    const double radius = std::sqrt(-2.0 * std::log(detail::bondUniform(key, k)));
+    const double z = radius * std::cos(2.0 * kPi * detail::bondUniform(key, k + 1));
+    const double factor = 1.0 + s.coefficientOfVariation * z;
+    if (factor > 0.0) return factor;
+  }
+}
+
+// A factor that all but 0.135 % of the bonds stay below (the normal's mean + 3 cov; the same
+// exceedance for Weibull: exp(−(f·Γ(1 + 1/m))^m) = 0.00135): a host widens the neighbour reach of
+// bonded pairs for bonds this strong (see maxIntactStretch).
+inline double highStrengthFactor(const StrengthScatterParameters& s) {
+  switch (s.distribution) {
+    case StrengthScatter::Normal: return 1.0 + 3.0 * s.coefficientOfVariation;
+    case StrengthScatter::Weibull:
+      return std::pow(-std::log(0.00135), 1.0 / s.weibullModulus) / std::tgamma(1.0 + 1.0 / s.weibullModulus);
+    case StrengthScatter::None: break;
+  }
+  return 1.0;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -310,9 +399,11 @@ SOILBOND_COLD inline void breakWithStresses(BondState& state, const BondGeometry
 // with ΔU the relative velocity of the contact point (B's material point minus A's) times dt and
 // Δθ = (ω_B − ω_A)·dt, split into the n and shear-plane parts. The contact point lies on the centre
 // line at the middle of the overlap (or gap): at distance (d + r_A − r_B)/2 from A's centre.
+// strengthFactor is the bond's own factor on σ̄_c and c̄ (bondStrengthFactor); a host without
+// scatter passes the constant 1, which the compiler folds away.
 template <bool kBending, bool kTwisting>
 SOILBOND_HOT_INLINE BondLoads advanceBond(BondState& state, const BondParameters& params, const BondGeometry& geometry, double dt,
-                             const ParticleKinematics& a, const ParticleKinematics& b) {
+                             const ParticleKinematics& a, const ParticleKinematics& b, double strengthFactor = 1.0) {
   BondLoads loads = BondLoads();
   if (state.status != BondStatus::Intact) return loads;
 
@@ -359,11 +450,13 @@ SOILBOND_HOT_INLINE BondLoads advanceBond(BondState& state, const BondParameters
   //   4|M̄_s| ≥ (σ̄_c·Ā + F̄_n)·R̄            and   |F̄_s|·R̄ ≥ τ̄_c·ĀR̄ − 2|M̄_n|,
   // with τ̄_c·ĀR̄ = c̄·ĀR̄ + max(0, F̄_n)·R̄·tan φ̄; a side that is ≤ 0 fails at once, else squares compare.
   const BondStrengths& strength = params.strength;
+  const double normalStrength = strength.bondNormalStrength * strengthFactor;
+  const double cohesion = strength.bondShearStrength * strengthFactor;
   const double radius = geometry.bondRadius;
   const double areaRadius = geometry.bondArea * radius;
-  const double normalMargin = (strength.bondNormalStrength * geometry.bondArea + state.normalForce) * radius;
+  const double normalMargin = (normalStrength * geometry.bondArea + state.normalForce) * radius;
   const double compression = std::max(0.0, state.normalForce);
-  const double shearCapacity = strength.bondShearStrength * areaRadius + compression * radius * strength.bondShearFriction;
+  const double shearCapacity = cohesion * areaRadius + compression * radius * strength.bondShearFriction;
   const double shearMargin = kTwisting ? shearCapacity - 2.0 * std::fabs(state.twistMoment) : shearCapacity;
   const double bendingSq = kBending ? 16.0 * dot(state.bendingMoment, state.bendingMoment) : 0.0;
   const double shearSq = dot(state.shearForce, state.shearForce) * (radius * radius);
@@ -375,9 +468,8 @@ SOILBOND_HOT_INLINE BondLoads advanceBond(BondState& state, const BondParameters
   const bool normalFails = normalMargin <= 0.0 || bendingSq >= normalMargin * normalMargin;
   const bool shearFails = shearMargin <= 0.0 || shearSq >= shearMargin * shearMargin;
   if (normalFails || shearFails) {
-    const double shearStrength = strength.bondShearStrength + compression / geometry.bondArea * strength.bondShearFriction;
-    detail::breakWithStresses(state, geometry, normalFails, shearFails, strength.bondNormalStrength, shearStrength,
-                              loads);
+    const double shearStrength = cohesion + compression / geometry.bondArea * strength.bondShearFriction;
+    detail::breakWithStresses(state, geometry, normalFails, shearFails, normalStrength, shearStrength, loads);
     return loads;
   }
 
@@ -393,14 +485,14 @@ SOILBOND_HOT_INLINE BondLoads advanceBond(BondState& state, const BondParameters
 // Same, with bending and twisting taken from params at run time (hoist this choice where it matters),
 // and the peak stresses returned on every step, also while the bond holds.
 inline BondLoads advanceBond(BondState& state, const BondParameters& params, const BondGeometry& geometry, double dt,
-                             const ParticleKinematics& a, const ParticleKinematics& b) {
+                             const ParticleKinematics& a, const ParticleKinematics& b, double strengthFactor = 1.0) {
   BondLoads loads;
   if (params.bending)
-    loads = params.twisting ? advanceBond<true, true>(state, params, geometry, dt, a, b)
-                            : advanceBond<true, false>(state, params, geometry, dt, a, b);
+    loads = params.twisting ? advanceBond<true, true>(state, params, geometry, dt, a, b, strengthFactor)
+                            : advanceBond<true, false>(state, params, geometry, dt, a, b, strengthFactor);
   else
-    loads = params.twisting ? advanceBond<false, true>(state, params, geometry, dt, a, b)
-                            : advanceBond<false, false>(state, params, geometry, dt, a, b);
+    loads = params.twisting ? advanceBond<false, true>(state, params, geometry, dt, a, b, strengthFactor)
+                            : advanceBond<false, false>(state, params, geometry, dt, a, b, strengthFactor);
   if (state.status == BondStatus::Intact && !loads.nonFinite) {
     const RimStresses r = rimStresses(state, geometry);
     loads.maxNormalStress = r.axial + r.bending;
@@ -466,28 +558,6 @@ inline BondTimeSteps bondCriticalTimeSteps(const BondedPairInertia& pair, double
 //   MohrCoulomb:             σ̄_c = c·cot φ (or soilTensileStrength), c̄ = c, tan φ̄ = tan φ
 
 enum class SoilStrengthRule { TensionCutoff, Cohesion, MohrCoulomb };
-
-inline const char* soilStrengthRuleName(SoilStrengthRule rule) {
-  switch (rule) {
-    case SoilStrengthRule::Cohesion: return "cohesion";
-    case SoilStrengthRule::MohrCoulomb: return "mohr_coulomb";
-    case SoilStrengthRule::TensionCutoff: break;
-  }
-  return "tension_cutoff";
-}
-
-// Reads a `strength_rule` keyword; false (rule untouched) if the name is not a rule.
-inline bool parseSoilStrengthRule(const char* name, SoilStrengthRule& rule) {
-  const SoilStrengthRule rules[] = {SoilStrengthRule::TensionCutoff, SoilStrengthRule::Cohesion,
-                                    SoilStrengthRule::MohrCoulomb};
-  for (std::size_t i = 0; i < sizeof(rules) / sizeof(rules[0]); ++i) {
-    if (std::strcmp(name, soilStrengthRuleName(rules[i])) == 0) {
-      rule = rules[i];
-      return true;
-    }
-  }
-  return false;
-}
 
 struct SoilProperties {
   double soilCohesion;          // c (Pa), > 0

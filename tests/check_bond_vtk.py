@@ -22,7 +22,7 @@ BOND_AREA = math.pi * 0.005 ** 2           # m^2: R = 1.0 x 0.005 m
 SPACING = 0.01                             # m, centre distance at creation
 CREATED = 224                              # 4x4x6 grid: 72 + 72 + 80 neighbour bonds
 STRENGTH = 900.0                           # Pa, bond normal and shear strength in the deck
-ARRAYS = ("normal_force_N", "shear_force_N", "sigma_ratio", "tau_ratio")
+ARRAYS = ("normal_force_N", "shear_force_N", "sigma_ratio", "tau_ratio", "strength_factor")
 
 
 def read_piece(path):
@@ -111,6 +111,8 @@ def check_frames(frames, intact, ranks):
                                            % (step, a, b, values))
     largest = max(abs(r[4]["normal_force_N"]) for rows in frames.values() for r in rows)
     loaded = max(max(r[4]["sigma_ratio"], r[4]["tau_ratio"]) for rows in frames.values() for r in rows)
+    decktest.require(all(r[4]["strength_factor"] == 1.0 for rows in frames.values() for r in rows),
+                     "%d rank(s): without strength scatter every strength_factor is 1" % ranks)
     decktest.require(loaded > 0.05, "%d rank(s): the bonds are loaded (largest stress ratio %.3f)"
                      % (ranks, loaded))
     decktest.require(worst_force < 1e-9 + 1e-6 * largest,
