@@ -2,39 +2,38 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Virtual direct-shear test of bonded soil (cohesion parallel_bond/soil).
 
-A shear box of bonded spheres is sheared at several normal stresses: the lower
-half of the box is fixed, the upper half moves along +x at a constant slow
-speed, a servo platen holds the normal force. The peak shear stresses give the
-DEM soil's Mohr-Coulomb envelope, reported beside the input c and phi as a CSV,
-a PNG plot and a text table. See README.md for every input and output."""
+Several specimens (random samples with different seeds) are sheared at
+several normal stresses each: the lower half of the box is fixed, the upper
+half moves along +x at a constant slow speed, a servo platen holds the normal
+force. Each specimen's peak shear stresses give its Mohr-Coulomb line; the
+DEM soil's c and phi are their mean over the specimens with a 95% Student-t
+interval, reported beside the input c and phi as CSV files, a PNG plot and a
+text table. Needs python3-matplotlib. See README.md for every input and output."""
 import argparse
 import csv
+import importlib.util
 import math
 import os
 import random
+import re
 import shutil
-import subprocess
 import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(os.path.dirname(HERE))
-
-RULE_SETTINGS = {
-    "tension_cutoff": "tension_cutoff on mohr_coulomb off",
-    "cohesion": "tension_cutoff off mohr_coulomb off",
-    "mohr_coulomb": "tension_cutoff on mohr_coulomb on",
-}
+sys.path.insert(0, os.path.dirname(HERE))
+import soil_tools  # noqa: E402  (examples/soil_tools.py)
+from soil_tools import SoilError  # noqa: E402
 
 # Sample geometry and loading path (SI). "small" is the pipeline check of the
 # test suite: too few particles across the box for a meaningful envelope.
 SCENES = {
     "full": {"box_length": 0.06, "lower_height": 0.02, "particle_diameter": 0.004,
              "shear_distance": 0.006, "shear_speed": 0.01,
-             "normal_stresses": (5e3, 10e3, 20e3, 40e3)},
+             "normal_stresses": (5e3, 10e3, 20e3, 40e3), "specimens": 3},
     "small": {"box_length": 0.036, "lower_height": 0.012, "particle_diameter": 0.006,
               "shear_distance": 0.003, "shear_speed": 0.03,
-              "normal_stresses": (5e3, 15e3, 40e3)},
+              "normal_stresses": (5e3, 15e3, 40e3), "specimens": 2},
 }
 SIZE_SPREAD = 0.2          # diameters uniform in (1 +- SIZE_SPREAD) x particle_diameter
 PACKING_GUESS = 0.6        # sizes the particle count for a sample of 2 x lower_height
@@ -45,25 +44,34 @@ SETTLE_MAX_TIME = 2.0      # s
 LOAD_CHECK_TIME = 0.01     # s between checks of the platen force while loading
 LOAD_TOLERANCE = 0.02      # loaded: mean platen force within 2% of the target
 LOAD_MAX_TIME = 1.0        # s
-TIME_STEP_FRACTION = 0.25  # of the critical step of the smallest bonded pair
-SERVO_RESPONSE_STEPS = 200 # servo time constant against the sample's stiffness
+TIME_STEP_FRACTION = 0.25  # of the critical step of the smallest bonded pair (model.in)
+SERVO_RESPONSE_STEPS = 200 # servo time constant against the sample's stiffness (shear.in)
 SERVO_MAX_SPEED = 0.05     # m/s
 RECORD_DISPLACEMENT = 2e-5 # m of shear between records
 SMOOTHING_WINDOW = 0.1     # of the particle diameter: moving average before the peak
+MIN_PARTICLES_ACROSS = 10  # box length / particle diameter below which a warning is printed
+CONFIDENCE = 0.95          # of the interval of c and phi over the specimens
+
+SETTLED_LINE = re.compile(r"^settled: t = (\S+) s, kinetic energy ratio (\S+)")
+TIME_STEP_LINE = re.compile(r"^time step (\S+) s = (\S+) x the critical step (\S+) s")
+LOADED_LINE = re.compile(r"^loaded: platen force (\S+) N \(target (\S+) N\), platen at (\S+) m")
 
 
-def parse_arguments():
+def parse_arguments(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--ranks", type=int, default=2, help="MPI ranks per LIGGGHTS run")
-    parser.add_argument("--launcher", help="liggghts-soil (default: $SOIL_LAUNCHER, "
-                        "<repo>/build/liggghts-soil, or liggghts-soil on PATH)")
+    parser.add_argument("--launcher", help="liggghts-soil (default: $SOIL_LAUNCHER, PATH, "
+                        "<repo>/build/liggghts-soil)")
     parser.add_argument("--output-dir", default="direct_shear_output", help="results directory")
     parser.add_argument("--small", action="store_true", help="small, fast sample (pipeline check)")
+    parser.add_argument("--specimens", type=int,
+                        help="specimens, seeds --seed, --seed + 1, ... (>= 2; default 3, small 2)")
     parser.add_argument("--soil-cohesion", type=float, default=2000.0, help="c (Pa)")
     parser.add_argument("--soil-friction-angle", type=float, default=35.0, help="phi (degrees)")
     parser.add_argument("--soil-tensile-strength", type=float,
                         help="bond tensile strength overriding c cot(phi) (Pa)")
-    parser.add_argument("--strength-rule", choices=sorted(RULE_SETTINGS), default="tension_cutoff")
+    parser.add_argument("--strength-rule", default="tension_cutoff",
+                        help="bondStrengthRule of examples/common/strength_rule.in")
     parser.add_argument("--normal-stresses", type=float, nargs="+",
                         help="platen normal stresses (Pa); default per scene")
     parser.add_argument("--bond-before-loading", action="store_true",
@@ -82,17 +90,22 @@ def parse_arguments():
                         help="pairs closer than (1+G)(r_i+r_j) are bonded (-)")
     parser.add_argument("--particle-density", type=float, default=2650.0, help="(kg/m^3)")
     parser.add_argument("--local-damping", type=float, default=0.7, help="PFC local damping (-)")
-    parser.add_argument("--seed", type=int, default=20120117, help="particle layout seed")
-    return parser.parse_args()
+    parser.add_argument("--seed", type=int, default=20120117, help="particle layout seed of the first specimen")
+    args = parser.parse_args(argv)
+    scene = SCENES["small" if args.small else "full"]
+    args.specimens = scene["specimens"] if args.specimens is None else args.specimens
+    args.normal_stresses = args.normal_stresses or scene["normal_stresses"]
+    if args.specimens < 2:
+        raise SoilError("--specimens %d: at least 2 are needed for an interval" % args.specimens)
+    if len(args.normal_stresses) < 2 or min(args.normal_stresses) <= 0:
+        raise SoilError("--normal-stresses: at least two positive normal stresses (Pa) are needed")
+    return args
 
 
-def find_launcher(given):
-    candidates = [given, os.environ.get("SOIL_LAUNCHER"), os.path.join(ROOT, "build", "liggghts-soil"),
-                  shutil.which("liggghts-soil")]
-    for path in candidates:
-        if path and os.access(path, os.X_OK):
-            return os.path.abspath(path)
-    sys.exit("liggghts-soil not found: build the project or pass --launcher PATH")
+def require_matplotlib():
+    """Checked before the runs, not after them."""
+    if importlib.util.find_spec("matplotlib") is None:
+        raise SoilError("the plot needs matplotlib: install python3-matplotlib (Debian's /usr/bin/python3 has it)")
 
 
 # --- geometry ----------------------------------------------------------------
@@ -134,18 +147,27 @@ def flange(length, width, z):
     return ring
 
 
+def sample_solid(scene):
+    """Particle volume (m^3) of a sample 2 x lower_height high at PACKING_GUESS."""
+    return PACKING_GUESS * scene["box_length"] ** 2 * 2 * scene["lower_height"]
+
+
+def column_height(scene):
+    """Height (m) of the loose column, at POURING_FRACTION, the particles fall from."""
+    return sample_solid(scene) / (POURING_FRACTION * scene["box_length"] ** 2)
+
+
 def random_particles(scene, seed):
     """Non-overlapping particles at random places (random sequential addition)
     in a column over the box floor, loose enough to place quickly, with
-    diameters uniform in (1 +- SIZE_SPREAD) d; returns them and the column height."""
+    diameters uniform in (1 +- SIZE_SPREAD) d."""
     rng = random.Random(seed)
     d = scene["particle_diameter"]
     d_min, d_max = d * (1 - SIZE_SPREAD), d * (1 + SIZE_SPREAD)
     length = scene["box_length"]
     mean_cube = (d_max ** 4 - d_min ** 4) / (4 * (d_max - d_min))  # E[d^3]
-    solid = PACKING_GUESS * length * length * 2 * scene["lower_height"]
-    count = int(round(solid / (math.pi / 6 * mean_cube)))
-    height = solid / (POURING_FRACTION * length * length)
+    count = int(round(sample_solid(scene) / (math.pi / 6 * mean_cube)))
+    height = column_height(scene)
     cells = {}  # (i, j, k) of a d_max grid -> particles whose centre lies in it
     particles = []
     while len(particles) < count:
@@ -159,7 +181,7 @@ def random_particles(scene, seed):
             continue
         particles.append((diameter, centre))
         cells.setdefault(cell, []).append(particles[-1])
-    return particles, height
+    return particles
 
 
 def write_data(path, particles, domain, density):
@@ -173,72 +195,87 @@ def write_data(path, particles, domain, density):
             handle.write("%d 1 %.9g %.9g %.9g %.9g %.9g\n" % (tag, diameter, density, x, y, z))
 
 
+def box_top(scene):
+    """Height (m) of the box walls: a particle above the column."""
+    return column_height(scene) + scene["particle_diameter"]
+
+
+def flange_width(scene):
+    """The flanges cover the strip of either half left open as they slide apart."""
+    return scene["shear_distance"] + 2 * scene["particle_diameter"]
+
+
+def write_box(work, scene):
+    """The STL meshes of the lower and upper half and the platen."""
+    length, lower = scene["box_length"], scene["lower_height"]
+    ring, top = flange_width(scene), box_top(scene)
+    write_stl(os.path.join(work, "lower_box.stl"), "lowerBox",
+              rectangle((0, 0, 0), (length, 0, 0), (length, length, 0), (0, length, 0))
+              + box_walls(length, 0, lower) + flange(length, ring, lower))
+    write_stl(os.path.join(work, "upper_box.stl"), "upperBox",
+              box_walls(length, lower, top) + flange(length, ring, lower))
+    far = length + ring + scene["shear_distance"]
+    write_stl(os.path.join(work, "platen.stl"), "platen",
+              rectangle((-ring, -ring, 0), (far, -ring, 0), (far, length + ring, 0), (-ring, length + ring, 0)))
+
+
+def make_specimen(work, scene, seed, density):
+    """A specimen's folder with its loose particle column; its particle count and
+    solid volume (m^3)."""
+    folder = os.path.join(work, "specimen_%d" % seed)
+    os.makedirs(folder)
+    particles = random_particles(scene, seed)
+    length, d, ring = scene["box_length"], scene["particle_diameter"], flange_width(scene)
+    domain = [(-ring - d, length + ring + scene["shear_distance"] + d), (-ring - d, length + ring + d),
+              (-d, box_top(scene) + d)]
+    write_data(os.path.join(folder, "particles.data"), particles, domain, density)
+    return {"seed": seed, "dir": folder, "count": len(particles),
+            "solid": sum(math.pi / 6 * p[0] ** 3 for p in particles)}
+
+
 # --- model inputs ---------------------------------------------------------------
 
-def model_inputs(args, scene):
-    """Deck variables shared by both stages and the derived numbers the driver needs."""
+def model_inputs(args, scene, work):
+    """Deck variables of model.in, shared by both stages."""
     phi = math.radians(args.soil_friction_angle)
-    c = args.soil_cohesion
     d = scene["particle_diameter"]
-    r_min, r_max = 0.5 * d * (1 - SIZE_SPREAD), 0.5 * d * (1 + SIZE_SPREAD)
     kn = 0.5 * args.ball_normal_stiffness  # two equal balls in series (examples/README.md)
-    kt = kn * args.ball_stiffness_ratio
-
-    # Critical step of the smallest bonded pair, with the contact springs as well as the bond
-    # springs (the model checks the bond springs only): the fastest of normal, twist and
-    # shear-with-bending vibration, as in bondCriticalTimeSteps of the kernel.
-    mass = args.particle_density * 4 / 3 * math.pi * r_min ** 3
-    inertia = 0.4 * mass * r_min ** 2
-    bond_radius = args.bond_radius_multiplier * r_min
-    area = math.pi * bond_radius ** 2
-    kb = args.bond_stiffness
-    normal_sq = (kn + kb * area) * 2 / mass
-    shear_sq = (kt + kb * area) * (2 / mass + 2 * r_min ** 2 / inertia)
-    bending_sq = kb * 0.25 * area * bond_radius ** 2 * 2 / inertia
-    twist_sq = kb * 0.5 * area * bond_radius ** 2 * 2 / inertia
-    critical = 1 / math.sqrt(max(normal_sq, twist_sq, shear_sq + bending_sq))
-    time_step = TIME_STEP_FRACTION * critical
-
-    # Room for the particles' own motion between list builds: the bond model widens the
-    # pairs' contact distance itself and guards its bonds at run time.
-    skin = 0.2 * 2 * r_max
-
     tensile = ("print 'bond tensile strength from the strength rule'" if args.soil_tensile_strength is None
                else "fix soilTensile all property/global soilTensileStrength peratomtypepair 2 "
                     + " ".join([repr(args.soil_tensile_strength)] * 4))
     friction = args.particle_friction if args.particle_friction is not None else math.tan(phi)
-    variables = {
-        "exampleDir": HERE, "timeStep": time_step, "neighborSkin": skin,
-        "contactNormalStiffness": kn, "contactShearStiffness": kt,
+    return {
+        "exampleDir": HERE, "timeStepFraction": TIME_STEP_FRACTION,
+        "smallestRadius": 0.5 * d * (1 - SIZE_SPREAD), "largestDiameter": d * (1 + SIZE_SPREAD),
+        "particleDensity": args.particle_density,
+        "contactNormalStiffness": kn, "contactShearStiffness": kn * args.ball_stiffness_ratio,
         "particleFriction": friction, "wallFriction": args.wall_friction,
         "bondRadiusMultiplier": args.bond_radius_multiplier,
-        "bondNormalStiffness": kb, "bondShearStiffness": kb,
-        "soilCohesion": c, "soilFrictionAngle": args.soil_friction_angle,
-        "tensileStrengthCommand": tensile, "strengthRule": RULE_SETTINGS[args.strength_rule],
+        "bondNormalStiffness": args.bond_stiffness, "bondShearStiffness": args.bond_stiffness,
+        "soilCohesion": args.soil_cohesion, "soilFrictionAngle": args.soil_friction_angle,
+        "tensileStrengthCommand": tensile, "bondStrengthRule": args.strength_rule,
         "localDamping": args.local_damping, "gravity": 9.81, "particleDiameter": d,
+        "lowerBoxFile": os.path.join(work, "lower_box.stl"), "upperBoxFile": os.path.join(work, "upper_box.stl"),
     }
-    return variables, {"time_step": time_step, "contact_stiffness": kn,
-                       "particle_friction": friction}
 
 
 def run_liggghts(launcher, ranks, deck, variables, workdir):
-    command = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks), launcher,
-               "-in", os.path.join(HERE, deck), "-log", "log.liggghts"]
-    for name, value in variables.items():
-        command += ["-var", name, str(value)]
-    proc = subprocess.run(command, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                          encoding="utf-8", errors="replace")
-    if proc.returncode != 0 or "ERROR" in proc.stdout:
-        sys.exit("%s failed in %s:\n%s" % (deck, workdir, proc.stdout[-3000:]))
-    return proc.stdout
+    """Screen lines of one stage; a failure is a SoilError with LIGGGHTS' message."""
+    command = soil_tools.liggghts_command(launcher, os.path.join(HERE, deck), ranks, variables, log="log.liggghts")
+    code, lines = soil_tools.run(command, workdir)
+    return soil_tools.check_run(code, lines, "in %s (%s)" % (deck, workdir), os.path.join(workdir, "log.liggghts"))
 
 
-def read_table(path):
-    with open(path) as handle:
-        lines = handle.read().splitlines()
-    header = lines[0].lstrip("#").split()
-    rows = [[float(x) for x in line.split()] for line in lines[1:] if line.strip()]
-    return {name: [row[k] for row in rows] for k, name in enumerate(header)}
+def prepare_specimen(launcher, args, model, specimen):
+    """Pours and settles the specimen (prepare.in); returns the time step (s) and
+    the settling line."""
+    screen = run_liggghts(launcher, args.ranks, "prepare.in",
+                          dict(model, dataFile=os.path.join(specimen["dir"], "particles.data"),
+                               settleCheckTime=SETTLE_CHECK_TIME, settleEnergyRatio=SETTLE_ENERGY_RATIO,
+                               settleMaxTime=SETTLE_MAX_TIME), specimen["dir"])
+    source = "the screen output of prepare.in in " + specimen["dir"]
+    time_step = float(soil_tools.last_match(screen, TIME_STEP_LINE, "'time step'", source).group(1))
+    return time_step, soil_tools.last_match(screen, SETTLED_LINE, "'settled:'", source).group(0)
 
 
 # --- analysis -----------------------------------------------------------------
@@ -268,8 +305,44 @@ def analyse_curve(table, area, half_width):
             "peak_displacement": table["displacement_m"][peak]}
 
 
+def shear_specimen(launcher, args, model, scene, specimen, stress):
+    """Loads, bonds and shears the specimen at one normal stress (shear.in); returns
+    its curve, peak and bond counts."""
+    length, d = scene["box_length"], scene["particle_diameter"]
+    area = length * length
+    run_dir = os.path.join(specimen["dir"], "sigma_%g_Pa" % stress)
+    os.makedirs(run_dir)
+    started = time.time()
+    variables = dict(model, restartFile=os.path.join(specimen["dir"], "settled.restart"),
+                     platenFile=os.path.join(os.path.dirname(specimen["dir"]), "platen.stl"),
+                     platenGap=0.1 * d, platenCentreX=0.5 * length, platenCentreY=0.5 * length,
+                     targetForce=stress * area, servoMaxSpeed=SERVO_MAX_SPEED,
+                     servoResponseSteps=SERVO_RESPONSE_STEPS,
+                     # axial stiffness of the sample ~ (k_n / d) A / H, H = 2 x lower half
+                     sampleStiffness=model["contactNormalStiffness"] / d * area / (2 * scene["lower_height"]),
+                     shearPlaneZ=scene["lower_height"], bondGap=args.bond_gap,
+                     bondBeforeLoading=int(args.bond_before_loading), loadCheckTime=LOAD_CHECK_TIME,
+                     loadTolerance=LOAD_TOLERANCE, loadMaxTime=LOAD_MAX_TIME, shearSpeed=scene["shear_speed"],
+                     shearDistance=scene["shear_distance"], recordDisplacement=RECORD_DISPLACEMENT)
+    screen = run_liggghts(launcher, args.ranks, "shear.in", variables, run_dir)
+    loaded = soil_tools.last_match(screen, LOADED_LINE, "'loaded:'", "the screen output of shear.in in " + run_dir)
+    table = soil_tools.read_table(os.path.join(run_dir, "shear.dat"))
+    half_width = max(1, int(round(0.5 * SMOOTHING_WINDOW * d / RECORD_DISPLACEMENT)))
+    result = analyse_curve(table, area, half_width)
+    result.update({"target": stress, "seed": specimen["seed"], "loaded": loaded.group(0),
+                   "solid_fraction": specimen["solid"] / (area * table["platenZ_m"][0]),
+                   "displacement": table["displacement_m"], "platen_z": table["platenZ_m"],
+                   "intact": table["intact"], "broken": table["broken"],
+                   "created": int(table["intact"][0] + table["broken"][0]),
+                   "modes": [int(table[k][-1]) for k in ("brokenTension", "brokenShear",
+                                                         "brokenBending", "brokenTwist")],
+                   "wall_s": time.time() - started})
+    return result
+
+
 def fit_envelope(points):
-    """Least-squares line tau = c + sigma tan(phi) through (sigma, tau)."""
+    """Least-squares line tau = c + sigma tan(phi) through (sigma, tau): c (Pa), phi
+    (degrees), R^2."""
     n = len(points)
     mean_s = sum(p[0] for p in points) / n
     mean_t = sum(p[1] for p in points) / n
@@ -282,210 +355,214 @@ def fit_envelope(points):
     return intercept, math.degrees(math.atan(slope)), 1 - residual / total if total > 0 else 1.0
 
 
+def student_t_quantile(probability, dof):
+    """The quantile of Student's t distribution with dof degrees of freedom (bisection
+    on its CDF, integrated by Simpson's rule: well below 1e-6 for dof >= 1)."""
+    norm = math.gamma(0.5 * (dof + 1)) / (math.sqrt(dof * math.pi) * math.gamma(0.5 * dof))
+
+    def cdf(t):  # t >= 0; substitution x = atan(u) keeps the heavy tail finite
+        steps = 2000
+        h = math.atan(t) / steps
+        f = [norm * (1 + math.tan(k * h) ** 2 / dof) ** (-0.5 * (dof + 1)) / math.cos(k * h) ** 2
+             for k in range(steps + 1)]
+        return 0.5 + h / 3 * (f[0] + f[-1] + 4 * sum(f[1:-1:2]) + 2 * sum(f[2:-1:2]))
+    low, high = 0.0, 1e3
+    for _ in range(60):
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if cdf(mid) < probability else (low, mid)
+    return 0.5 * (low + high)
+
+
+def interval(values):
+    """Mean of the specimens' values and its CONFIDENCE Student-t interval
+    mean +- t(1 - (1 - CONFIDENCE)/2, n - 1) s / sqrt(n) (s: sample standard deviation)."""
+    n = len(values)
+    mean = sum(values) / n
+    spread = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
+    half = student_t_quantile(1 - 0.5 * (1 - CONFIDENCE), n - 1) * spread / math.sqrt(n)
+    return {"mean": mean, "low": mean - half, "high": mean + half, "std": spread}
+
+
+def envelope_over_specimens(results, specimens):
+    """Each specimen's fit, and c and phi over the specimens with their interval."""
+    fits = []
+    for specimen in specimens:
+        mine = [r for r in results if r["seed"] == specimen["seed"]]
+        c, phi, r_squared = fit_envelope([(r["peak_normal"], r["peak_shear"]) for r in mine])
+        fits.append(dict(specimen, cohesion=c, friction_angle=phi, r_squared=r_squared))
+    return {"fits": fits, "cohesion": interval([f["cohesion"] for f in fits]),
+            "friction_angle": interval([f["friction_angle"] for f in fits])}
+
+
+# --- outputs ------------------------------------------------------------------
+
 def plot(path, results, envelope, args, title):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     figure, (curves, mohr) = plt.subplots(1, 2, figsize=(11, 4.5))
-    for result in results:
-        label = "%.0f kPa" % (result["target"] / 1e3)
+    first = envelope["fits"][0]["seed"]
+    for result in (r for r in results if r["seed"] == first):
         line, = curves.plot([u * 1e3 for u in result["displacement"]],
                             [t / 1e3 for t in result["shear"]], lw=0.5, alpha=0.4)
         curves.plot([u * 1e3 for u in result["displacement"]], [t / 1e3 for t in result["smoothed"]],
-                    color=line.get_color(), label=label)
-        curves.plot(result["peak_displacement"] * 1e3, result["peak_shear"] / 1e3, "o",
-                    color=line.get_color())
+                    color=line.get_color(), label="%.0f kPa" % (result["target"] / 1e3))
+        curves.plot(result["peak_displacement"] * 1e3, result["peak_shear"] / 1e3, "o", color=line.get_color())
     curves.set_xlabel("shear displacement (mm)")
     curves.set_ylabel("shear stress (kPa)")
     curves.legend(title="normal stress")
-    curves.set_title("shear stress vs displacement")
+    curves.set_title("shear stress vs displacement (specimen seed %d)" % first)
 
-    sigmas = [r["peak_normal"] for r in results]
-    taus = [r["peak_shear"] for r in results]
-    top = 1.1 * max(sigmas)
-    c_dem, phi_dem, _ = envelope
-    mohr.plot([s / 1e3 for s in sigmas], [t / 1e3 for t in taus], "ko", label="DEM peaks")
-    mohr.plot([0, top / 1e3], [c_dem / 1e3, (c_dem + top * math.tan(math.radians(phi_dem))) / 1e3],
-              "k-", label="DEM fit: c = %.2f kPa, phi = %.1f deg" % (c_dem / 1e3, phi_dem))
-    c_in, phi_in = args.soil_cohesion, args.soil_friction_angle
-    mohr.plot([0, top / 1e3], [c_in / 1e3, (c_in + top * math.tan(math.radians(phi_in))) / 1e3],
-              "r--", label="input: c = %.2f kPa, phi = %.1f deg" % (c_in / 1e3, phi_in))
+    top = 1.1 * max(r["peak_normal"] for r in results) / 1e3
+
+    def line(c, phi):
+        return [0, top], [c / 1e3, c / 1e3 + top * math.tan(math.radians(phi))]
+    for k, fit in enumerate(envelope["fits"]):
+        mine = [r for r in results if r["seed"] == fit["seed"]]
+        dots, = mohr.plot([r["peak_normal"] / 1e3 for r in mine], [r["peak_shear"] / 1e3 for r in mine],
+                          "os^vD"[k % 5], label="specimen seed %d" % fit["seed"])
+        mohr.plot(*line(fit["cohesion"], fit["friction_angle"]), color=dots.get_color(), lw=0.7)
+    c, phi = envelope["cohesion"], envelope["friction_angle"]
+    mohr.plot(*line(c["mean"], phi["mean"]), "k-",
+              label="DEM: c = %.2f [%.2f, %.2f] kPa, phi = %.1f [%.1f, %.1f] deg"
+              % (c["mean"] / 1e3, c["low"] / 1e3, c["high"] / 1e3, phi["mean"], phi["low"], phi["high"]))
+    mohr.plot(*line(args.soil_cohesion, args.soil_friction_angle), "r--",
+              label="input: c = %.2f kPa, phi = %.1f deg" % (args.soil_cohesion / 1e3, args.soil_friction_angle))
     mohr.set_xlabel("normal stress at peak (kPa)")
     mohr.set_ylabel("peak shear stress (kPa)")
-    mohr.set_xlim(0, top / 1e3)
+    mohr.set_xlim(0, top)
     mohr.set_ylim(bottom=0)
-    mohr.legend()
-    mohr.set_title("Mohr-Coulomb envelope")
+    mohr.legend(fontsize=7)
+    mohr.set_title("Mohr-Coulomb envelope (95%% interval over %d specimens)" % len(envelope["fits"]))
     figure.suptitle(title)
     figure.tight_layout()
     figure.savefig(path, dpi=120)
     plt.close(figure)
 
 
-def write_outputs(out, results, envelope, args, scene_name, derived, wall_time):
-    with open(os.path.join(out, "direct_shear_curves.csv"), "w", newline="") as handle:
+def write_csv(path, header, rows):
+    with open(path, "w", newline="") as handle:
         writer = csv.writer(handle)
-        writer.writerow(["target_normal_stress_Pa", "shear_displacement_m", "shear_stress_Pa",
-                         "shear_stress_smoothed_Pa", "normal_stress_Pa", "platen_z_m",
-                         "bonds_intact", "bonds_broken"])
-        for r in results:
-            for k in range(len(r["displacement"])):
-                writer.writerow([r["target"], r["displacement"][k], r["shear"][k], r["smoothed"][k],
-                                 r["normal"][k], r["platen_z"][k], int(r["intact"][k]),
-                                 int(r["broken"][k])])
-    peak_columns = ["target_normal_stress_Pa", "normal_stress_at_peak_Pa", "peak_shear_stress_Pa",
-                    "displacement_at_peak_m", "peak_at_end_of_travel", "solid_fraction", "bonds_created", "bonds_broken_at_peak",
-                    "bonds_broken_at_end", "broken_tension", "broken_shear", "broken_bending",
-                    "broken_twist"]
-    with open(os.path.join(out, "direct_shear_peaks.csv"), "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(peak_columns)
-        for r in results:
-            writer.writerow([r["target"], r["peak_normal"], r["peak_shear"], r["peak_displacement"],
-                             int(r["peak_at_end"]), r["solid_fraction"], r["created"],
-                             int(r["broken"][r["peak_index"]]), int(r["broken"][-1])]
-                            + r["modes"])
-    c_dem, phi_dem, r_squared = envelope
-    with open(os.path.join(out, "direct_shear_envelope.csv"), "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(["quantity", "unit", "input", "dem"])
-        writer.writerow(["cohesion", "Pa", args.soil_cohesion, c_dem])
-        writer.writerow(["friction_angle", "deg", args.soil_friction_angle, phi_dem])
-        writer.writerow(["fit_r_squared", "-", "", r_squared])
+        writer.writerow(header)
+        writer.writerows(rows)
 
-    lines = [
-        "Virtual direct-shear test: %s sample, strength rule %s, bonds %s loading"
-        % (scene_name, args.strength_rule, "before" if args.bond_before_loading else "after"),
-        "particle friction %.3f, contact k_n %.0f N/m, bond stiffness %.3g Pa/m, time step %.3g s"
-        % (derived["particle_friction"], derived["contact_stiffness"], args.bond_stiffness,
-           derived["time_step"]),
-        "",
-        "%13s %14s %15s %12s %15s %15s" % ("sigma_N (kPa)", "at peak (kPa)", "tau_peak (kPa)",
-                                            "u_peak (mm)", "solid fraction", "bonds broken"),
-    ]
+
+def write_tables(out, results, envelope, args, box_ratio):
+    """The curves, peaks, specimens and envelope CSV files."""
+    write_csv(os.path.join(out, "direct_shear_curves.csv"),
+              ["specimen_seed", "target_normal_stress_Pa", "shear_displacement_m", "shear_stress_Pa",
+               "shear_stress_smoothed_Pa", "normal_stress_Pa", "platen_z_m", "bonds_intact", "bonds_broken"],
+              [[r["seed"], r["target"], r["displacement"][k], r["shear"][k], r["smoothed"][k], r["normal"][k],
+                r["platen_z"][k], int(r["intact"][k]), int(r["broken"][k])]
+               for r in results for k in range(len(r["displacement"]))])
+    write_csv(os.path.join(out, "direct_shear_peaks.csv"),
+              ["specimen_seed", "target_normal_stress_Pa", "normal_stress_at_peak_Pa", "peak_shear_stress_Pa",
+               "displacement_at_peak_m", "peak_at_end_of_travel", "solid_fraction", "bonds_created",
+               "bonds_broken_at_peak", "bonds_broken_at_end", "broken_tension", "broken_shear", "broken_bending",
+               "broken_twist"],
+              [[r["seed"], r["target"], r["peak_normal"], r["peak_shear"], r["peak_displacement"],
+                int(r["peak_at_end"]), r["solid_fraction"], r["created"], int(r["broken"][r["peak_index"]]),
+                int(r["broken"][-1])] + r["modes"] for r in results])
+    write_csv(os.path.join(out, "direct_shear_specimens.csv"),
+              ["specimen_seed", "particles", "cohesion_Pa", "friction_angle_deg", "fit_r_squared"],
+              [[f["seed"], f["count"], f["cohesion"], f["friction_angle"], f["r_squared"]] for f in envelope["fits"]])
+    c, phi = envelope["cohesion"], envelope["friction_angle"]
+    write_csv(os.path.join(out, "direct_shear_envelope.csv"),
+              ["quantity", "unit", "input", "dem", "ci95_low", "ci95_high", "std_over_specimens"],
+              [["cohesion", "Pa", args.soil_cohesion, c["mean"], c["low"], c["high"], c["std"]],
+               ["friction_angle", "deg", args.soil_friction_angle, phi["mean"], phi["low"], phi["high"], phi["std"]],
+               ["fit_r_squared_lowest", "-", "", min(f["r_squared"] for f in envelope["fits"]), "", "", ""],
+               ["specimens", "-", "", len(envelope["fits"]), "", "", ""],
+               ["box_length_over_particle_diameter", "-", "", box_ratio, "", "", ""]])
+
+
+def table_text(results, envelope, args, header, wall_time):
+    lines = header + ["", "%8s %13s %14s %15s %12s %15s %15s" % (
+        "specimen", "sigma_N (kPa)", "at peak (kPa)", "tau_peak (kPa)", "u_peak (mm)", "solid fraction",
+        "bonds broken")]
     for r in results:
-        lines.append("%13.1f %14.2f %15.2f %11.2f%s %15.3f %9d/%d" % (
-            r["target"] / 1e3, r["peak_normal"] / 1e3, r["peak_shear"] / 1e3,
+        lines.append("%8d %13.1f %14.2f %15.2f %11.2f%s %15.3f %9d/%d" % (
+            r["seed"], r["target"] / 1e3, r["peak_normal"] / 1e3, r["peak_shear"] / 1e3,
             r["peak_displacement"] * 1e3, "*" if r["peak_at_end"] else " ", r["solid_fraction"],
             r["broken"][r["peak_index"]], r["created"]))
     if any(r["peak_at_end"] for r in results):
         lines.append("* no peak: still rising at the end of the travel, the value there is used")
+    lines += ["", "%8s %10s %12s %8s" % ("specimen", "c (kPa)", "phi (deg)", "fit R^2")]
+    lines += ["%8d %10.2f %12.1f %8.3f" % (f["seed"], f["cohesion"] / 1e3, f["friction_angle"], f["r_squared"])
+              for f in envelope["fits"]]
+    c, phi = envelope["cohesion"], envelope["friction_angle"]
     lines += ["",
-              "%-20s %10s %10s" % ("", "input", "DEM"),
-              "%-20s %10.2f %10.2f" % ("cohesion c (kPa)", args.soil_cohesion / 1e3, c_dem / 1e3),
-              "%-20s %10.1f %10.1f" % ("friction angle (deg)", args.soil_friction_angle, phi_dem),
-              "%-20s %10s %10.3f" % ("fit R^2", "", r_squared),
+              "%-20s %10s %10s   %s" % ("", "input", "DEM", "95%% interval over %d specimens" % len(envelope["fits"])),
+              "%-20s %10.2f %10.2f   [%.2f, %.2f]" % ("cohesion c (kPa)", args.soil_cohesion / 1e3,
+                                                     c["mean"] / 1e3, c["low"] / 1e3, c["high"] / 1e3),
+              "%-20s %10.1f %10.1f   [%.1f, %.1f]" % ("friction angle (deg)", args.soil_friction_angle,
+                                                     phi["mean"], phi["low"], phi["high"]),
               "", "wall time %.0f s on %d MPI rank(s)" % (wall_time, args.ranks)]
-    table = "\n".join(lines) + "\n"
-    with open(os.path.join(out, "direct_shear_table.txt"), "w") as handle:
-        handle.write(table)
-    return table
+    return "\n".join(lines) + "\n"
 
 
-def main():
-    args = parse_arguments()
+# --- the test -------------------------------------------------------------------
+
+def box_size_lines(scene):
+    """The box size in particle diameters, and a warning below MIN_PARTICLES_ACROSS."""
+    d = scene["particle_diameter"]
+    ratio = scene["box_length"] / d
+    lines = ["shear box %.0f mm = %.1f particle diameters across (d = %.1f mm, largest %.1f mm), "
+             "lower half %.1f diameters high" % (scene["box_length"] * 1e3, ratio, d * 1e3,
+                                                d * (1 + SIZE_SPREAD) * 1e3, scene["lower_height"] / d)]
+    if ratio < MIN_PARTICLES_ACROSS:
+        lines.append("WARNING: the shear box is only %.1f particles across (fewer than %d): the walls "
+                     "dominate, and c and phi are not those of the bulk soil" % (ratio, MIN_PARTICLES_ACROSS))
+    return ratio, lines
+
+
+def main(argv=None):
+    args = parse_arguments(argv)
+    require_matplotlib()
+    launcher = soil_tools.find_tool("launcher", args.launcher)
     started = time.time()
     scene_name = "small" if args.small else "full"
     scene = SCENES[scene_name]
-    stresses = args.normal_stresses or scene["normal_stresses"]
-    if len(stresses) < 2 or min(stresses) <= 0:
-        sys.exit("give at least two positive normal stresses")
-    launcher = find_launcher(args.launcher)
     out = os.path.abspath(args.output_dir)
     work = os.path.join(out, "work")
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
+    write_box(work, scene)
+    model = model_inputs(args, scene, work)
+    box_ratio, box_lines = box_size_lines(scene)
+    print("\n".join(box_lines))
 
-    length, lower = scene["box_length"], scene["lower_height"]
-    d = scene["particle_diameter"]
-    travel = scene["shear_distance"]
-    ring = travel + 2 * d  # flanges cover the uncovered strip of either half
-    particles, column = random_particles(scene, args.seed)
-    box_top = column + d
-    domain = [(-ring - d, length + ring + travel + d), (-ring - d, length + ring + d),
-              (-d, box_top + d)]
-    write_data(os.path.join(work, "particles.data"), particles, domain, args.particle_density)
-    count = len(particles)
-    solid = sum(math.pi / 6 * p[0] ** 3 for p in particles)  # m^3
-    write_stl(os.path.join(work, "lower_box.stl"), "lowerBox",
-              rectangle((0, 0, 0), (length, 0, 0), (length, length, 0), (0, length, 0))
-              + box_walls(length, 0, lower) + flange(length, ring, lower))
-    write_stl(os.path.join(work, "upper_box.stl"), "upperBox",
-              box_walls(length, lower, box_top) + flange(length, ring, lower))
-    write_stl(os.path.join(work, "platen.stl"), "platen",
-              rectangle((-ring, -ring, 0), (length + ring + travel, -ring, 0),
-                        (length + ring + travel, length + ring, 0), (-ring, length + ring, 0)))
+    specimens, results, time_step = [], [], None
+    for k in range(args.specimens):
+        specimen = make_specimen(work, scene, args.seed + k, args.particle_density)
+        time_step, settled = prepare_specimen(launcher, args, model, specimen)
+        print("specimen seed %d: %d particles, time step %.3g s; %s" % (specimen["seed"], specimen["count"],
+                                                                        time_step, settled))
+        specimens.append(specimen)
+        for stress in args.normal_stresses:
+            result = shear_specimen(launcher, args, model, scene, specimen, stress)
+            results.append(result)
+            print("  %s\n  sigma_N %6.1f kPa: peak tau %6.2f kPa at %.2f mm (sigma at peak %.2f kPa), "
+                  "%d of %d bonds broken by then; %.0f s"
+                  % (result["loaded"], stress / 1e3, result["peak_shear"] / 1e3, result["peak_displacement"] * 1e3,
+                     result["peak_normal"] / 1e3, result["broken"][result["peak_index"]], result["created"],
+                     result["wall_s"]))
 
-    model, derived = model_inputs(args, scene)
-    dt = derived["time_step"]
-    model.update({"lowerBoxFile": os.path.join(work, "lower_box.stl"),
-                  "upperBoxFile": os.path.join(work, "upper_box.stl")})
-    print("%s sample: %d particles, box %.0f mm square, shear plane at %.0f mm, time step %.3g s"
-          % (scene_name, count, length * 1e3, lower * 1e3, dt))
-    screen = run_liggghts(launcher, args.ranks, "prepare.in",
-                          dict(model, dataFile=os.path.join(work, "particles.data"),
-                               settleCheckTime=SETTLE_CHECK_TIME,
-                               settleEnergyRatio=SETTLE_ENERGY_RATIO,
-                               settleMaxTime=SETTLE_MAX_TIME), work)
-    print([line for line in screen.splitlines() if line.startswith("settled:")][-1])
-
-    area = length * length
-    # Servo: velocity = vel_max kp (F_target - F)/F_target, i.e. a gain of vel_max kp / F_target
-    # (m/(N s)); set against the sample's axial stiffness ~ (k_n / d) A / H so that the force
-    # error decays over SERVO_RESPONSE_STEPS steps.
-    sample_stiffness = derived["contact_stiffness"] / d * area / (2 * lower)
-    gain = 1 / (sample_stiffness * SERVO_RESPONSE_STEPS * dt)
-    shear_steps = int(round(travel / scene["shear_speed"] / dt))
-    record_every = max(1, int(round(RECORD_DISPLACEMENT / scene["shear_speed"] / dt)))
-    half_width = max(1, int(round(0.5 * SMOOTHING_WINDOW * d / RECORD_DISPLACEMENT)))
-    results = []
-    for stress in stresses:
-        run_dir = os.path.join(work, "sigma_%g_Pa" % stress)
-        os.makedirs(run_dir)
-        target = stress * area
-        variables = dict(model, restartFile=os.path.join(work, "settled.restart"),
-                         platenFile=os.path.join(work, "platen.stl"), platenGap=0.1 * d,
-                         platenCentreX=0.5 * length, platenCentreY=0.5 * length,
-                         targetForce=target, servoMaxSpeed=SERVO_MAX_SPEED,
-                         servoGain=gain * target / SERVO_MAX_SPEED, shearPlaneZ=lower,
-                         bondGap=args.bond_gap, bondBeforeLoading=int(args.bond_before_loading),
-                         loadCheckTime=LOAD_CHECK_TIME, loadTolerance=LOAD_TOLERANCE,
-                         loadMaxTime=LOAD_MAX_TIME, shearSpeed=scene["shear_speed"],
-                         shearSteps=shear_steps, recordEvery=record_every)
-        step_started = time.time()
-        screen = run_liggghts(launcher, args.ranks, "shear.in", variables, run_dir)
-        loaded = [line for line in screen.splitlines() if line.startswith("loaded:")][-1]
-        table = read_table(os.path.join(run_dir, "shear.dat"))
-        result = analyse_curve(table, area, half_width)
-        result.update({"target": stress, "solid_fraction": solid / (area * table["platenZ_m"][0]),
-                       "displacement": table["displacement_m"],
-                       "platen_z": table["platenZ_m"], "intact": table["intact"],
-                       "broken": table["broken"],
-                       "created": int(table["intact"][0] + table["broken"][0]),
-                       "modes": [int(table[k][-1]) for k in ("brokenTension", "brokenShear",
-                                                             "brokenBending", "brokenTwist")]})
-        results.append(result)
-        print(loaded)
-        print("sigma_N %6.1f kPa: peak tau %6.2f kPa at %.2f mm (sigma at peak %.2f kPa), "
-              "%d of %d bonds broken by then; %.0f s"
-              % (stress / 1e3, result["peak_shear"] / 1e3, result["peak_displacement"] * 1e3,
-                 result["peak_normal"] / 1e3, result["broken"][result["peak_index"]],
-                 result["created"], time.time() - step_started))
-
-    envelope = fit_envelope([(r["peak_normal"], r["peak_shear"]) for r in results])
+    envelope = envelope_over_specimens(results, specimens)
     title = ("direct shear, %s sample, rule %s: input c = %.1f kPa, phi = %.0f deg"
              % (scene_name, args.strength_rule, args.soil_cohesion / 1e3, args.soil_friction_angle))
     plot(os.path.join(out, "direct_shear.png"), results, envelope, args, title)
-    print(write_outputs(out, results, envelope, args, scene_name, derived, time.time() - started))
-    print("results in", out)
+    write_tables(out, results, envelope, args, box_ratio)
+    header = ["Virtual direct-shear test: %s sample, %d specimens, strength rule %s, bonds %s loading"
+              % (scene_name, args.specimens, args.strength_rule, "before" if args.bond_before_loading else "after"),
+              "particle friction %.3f, contact k_n %.0f N/m, bond stiffness %.3g Pa/m, time step %.3g s"
+              % (model["particleFriction"], model["contactNormalStiffness"], args.bond_stiffness, time_step)] + box_lines
+    table = table_text(results, envelope, args, header, time.time() - started)
+    with open(os.path.join(out, "direct_shear_table.txt"), "w") as handle:
+        handle.write(table)
+    print(table + "results in " + out)
+    return 0
 
 
 if __name__ == "__main__":
-    try:
-        import matplotlib  # noqa: F401  (Debian's python3-matplotlib)
-    except ImportError:
-        if os.path.realpath(sys.executable) != os.path.realpath("/usr/bin/python3") \
-                and os.path.exists("/usr/bin/python3"):
-            os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
-        sys.exit("matplotlib is missing: apt-get install python3-matplotlib")
-    main()
+    sys.exit(soil_tools.run_main("run_direct_shear.py", main))
