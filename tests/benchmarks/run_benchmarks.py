@@ -22,7 +22,8 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
-LOOP = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+sys.path.insert(0, os.path.join(REPO, "examples"))
+from soil_tools import LOOP_LINE as LOOP  # noqa: E402  (examples/soil_tools.py)
 BONDS = re.compile(r"^bonds: (\S+) intact")
 
 # (scene, name, entry point, cohesion model, bonded)
