@@ -88,7 +88,7 @@ def check_soil():
     require_distinct(factor, "soil")
     strength = factor * cohesion / math.tan(math.radians(friction_angle))  # Pa
     workdir = decktest.run("soil_two_spheres.in", {
-        "strengthRule": "tension_cutoff on strength_scatter_cov 0.2 strength_scatter_seed %d" % SEED,
+        "bondRuleSettings": "tension_cutoff on strength_scatter_cov 0.2 strength_scatter_seed %d" % SEED,
         # Pulled 1e-9 m a step against 1e9 Pa/m: 1 Pa a step, a 1e-3 resolution or better.
         "loadSteps": int(1.2 * strength) + 100})
     log = decktest.read_csv(os.path.join(workdir, "broken.csv"))
@@ -135,6 +135,7 @@ def check_block():
     first = decktest.run("bonded_block.in", dict(BLOCK_SCATTER, stage=1, restartStep=restart_step), "launcher", 1)
     decktest.run("bonded_block.in", {"stage": 2, "scatterCov": 0}, "launcher", 1, workdir_from=first,
                  expect_error="different contact history model")
+    decktest.require(True, "a restart file written with scatter, read without it, stops the run")
     decktest.cleanup(first)
 
 
