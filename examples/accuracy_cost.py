@@ -412,14 +412,9 @@ def plot(study, folder):
               label="Pareto front")
     axes.set_xscale("log")
     axes.set_yscale("log")
-    axes.set_xlabel("wall time per run on %d ranks (s)" % study["identity"]["ranks"])
-    axes.set_ylabel("|draught - reference| / reference (-)")
-    axes.set_title("%s soil: error against cost" % soil)
-    axes.legend(fontsize=7)
-    figure.tight_layout()
-    files["map"] = os.path.join(folder, "%s_error_vs_cost.png" % soil)
-    figure.savefig(files["map"], dpi=110)
-    plt.close(figure)
+    files["map"] = finish(figure, axes, "wall time per run on %d ranks (s)" % study["identity"]["ranks"],
+                          "|draught - reference| / reference (-)", "%s soil: error against cost" % soil,
+                          os.path.join(folder, "%s_error_vs_cost.png" % soil))
 
     figure, axes = plt.subplots(figsize=(6.4, 4.4))
     sizes = study["sizes"]
@@ -436,15 +431,22 @@ def plot(study, folder):
     axes.axhline(narrow, color="C3", ls="--", label="UEE narrow %.0f N" % narrow)
     axes.axhline(wide, color="C2", ls=":", label="UEE wide %.0f N" % wide)
     axes.set_xlim(left=0)
-    axes.set_xlabel("median particle diameter d (mm)")
-    axes.set_ylabel("steady draught (N)")
-    axes.set_title("%s soil: draught against particle size" % soil)
+    files["size"] = finish(figure, axes, "median particle diameter d (mm)", "steady draught (N)",
+                           "%s soil: draught against particle size" % soil,
+                           os.path.join(folder, "%s_draught_vs_diameter.png" % soil))
+    return files
+
+
+def finish(figure, axes, xlabel, ylabel, title, path):
+    """Labels, legend and the PNG of one plot; returns its path."""
+    axes.set_xlabel(xlabel)
+    axes.set_ylabel(ylabel)
+    axes.set_title(title)
     axes.legend(fontsize=7)
     figure.tight_layout()
-    files["size"] = os.path.join(folder, "%s_draught_vs_diameter.png" % soil)
-    figure.savefig(files["size"], dpi=110)
-    plt.close(figure)
-    return files
+    figure.savefig(path, dpi=110)
+    figure.clf()
+    return path
 
 
 def effects_section():
