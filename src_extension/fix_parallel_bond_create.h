@@ -52,7 +52,8 @@ class FixParallelBondCreate : public Fix {
   // (fix active_zone/mesh). Cleared at the end of the step.
   void restoreDormantBonds(int groupbits) { dormantGroupBit |= groupbits; }
   // Bond radius multiplier, stiffnesses and strengths of a type pair, as the model uses them
-  // (valid once a force computation has run).
+  // (valid once a force computation has run). With strength scatter a bond's own strengths are
+  // these times its factor, in the contact history (offset "parallel_bond_strength_factor").
   const soilbond::BondParameters &bondParameters(int itype, int jtype) const;
 
   // --- called by the parallel-bond cohesion model ---------------------------
