@@ -37,12 +37,16 @@ class SoilError(Exception):
 
 
 def run_main(program, main, argv=None):
-    """Exit status of main(argv); a SoilError becomes `program: error: message` on stderr."""
+    """Exit status of main(argv); a SoilError becomes `program: error: message` on stderr,
+    and so does a file the user named that cannot be read or written (exit status 2)."""
     try:
         return main(argv)
     except SoilError as failure:
         print("%s: error: %s" % (program, failure), file=sys.stderr)
         return failure.exit_code
+    except OSError as failure:
+        print("%s: error: %s" % (program, failure), file=sys.stderr)
+        return USAGE_ERROR
 
 
 # --- tools -------------------------------------------------------------------

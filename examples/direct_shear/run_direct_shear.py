@@ -72,6 +72,11 @@ def parse_arguments(argv):
                         help="bond tensile strength overriding c cot(phi) (Pa)")
     parser.add_argument("--strength-rule", default="tension_cutoff",
                         help="bondStrengthRule of examples/common/strength_rule.in")
+    parser.add_argument("--strength-scatter-cov", type=float, default=0.0,
+                        help="per-bond strength scatter, normal with this coefficient of variation (0: none)")
+    parser.add_argument("--strength-weibull-modulus", type=float, default=0.0,
+                        help="per-bond strength scatter, Weibull with this modulus (0: none)")
+    parser.add_argument("--strength-scatter-seed", type=int, default=1, help="seed of the per-bond factors")
     parser.add_argument("--normal-stresses", type=float, nargs="+",
                         help="platen normal stresses (Pa); default per scene")
     parser.add_argument("--bond-before-loading", action="store_true",
@@ -254,6 +259,8 @@ def model_inputs(args, scene, work):
         "bondNormalStiffness": args.bond_stiffness, "bondShearStiffness": args.bond_stiffness,
         "soilCohesion": args.soil_cohesion, "soilFrictionAngle": args.soil_friction_angle,
         "tensileStrengthCommand": tensile, "bondStrengthRule": args.strength_rule,
+        "bondStrengthScatterCov": args.strength_scatter_cov, "bondStrengthWeibullModulus": args.strength_weibull_modulus,
+        "bondStrengthScatterSeed": args.strength_scatter_seed,
         "localDamping": args.local_damping, "gravity": 9.81, "particleDiameter": d,
         "lowerBoxFile": os.path.join(work, "lower_box.stl"), "upperBoxFile": os.path.join(work, "upper_box.stl"),
     }
