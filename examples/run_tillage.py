@@ -67,6 +67,7 @@ PARTICLES_LINE = re.compile(r"^particles: (\S+) at the start of the cut, (\S+) a
 PROGRESS_LINE = re.compile(r"^progress: (\S+)% of the cut, blade edge at (\S+) m, draught (\S+) N")
 SETTLING_LINE = re.compile(r"^settling: t = (\S+) s, kinetic energy ratio (\S+) \(settled below (\S+)\)")
 CORE_PACKING_LINE = re.compile(r"^variable corePacking equal (\S+)$")
+WORD = re.compile(r"^[A-Za-z_]\w*$")  # the default of a word input; numbers and ${...} are not
 
 
 def read_inputs(path):
@@ -111,8 +112,8 @@ def is_number(text):
 
 def check_variables(soil, variables):
     """Unknown names and non-numeric values of numeric inputs are errors here; ranges,
-    and the names a string input (one whose default is not a number, such as
-    bondStrengthRule) takes, are checked by the deck."""
+    and the names a word input (one whose default is a word, such as bondStrengthRule
+    tension_cutoff) takes, are checked by the deck."""
     classes = deck_inputs(soil)
     known = {name: value for inputs in classes.values() for name, value in inputs.items()}
     for name, value in variables.items():
@@ -120,7 +121,7 @@ def check_variables(soil, variables):
             raise SoilError("--var %s is set by run_tillage.py itself" % name)
         if name not in known:
             raise SoilError("unknown deck variable %r (known: %s)" % (name, ", ".join(sorted(known))))
-        if is_number(known[name][0]) and not is_number(value):
+        if not WORD.match(known[name][0]) and not is_number(value):
             raise SoilError("--var %s %s: a number is needed (%s)" % (name, value, known[name][1]))
     return classes
 
