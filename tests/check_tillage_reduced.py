@@ -111,6 +111,7 @@ BAD_INPUTS = (
     (["--var", "bladeDepth", "-0.1"], 2, "error: bladeDepth = -0.1 m is outside its valid range"),
     (["--var", "bladeDepht", "0.1"], 2, "unknown deck variable 'bladeDepht'"),
     (["--var", "bladeRakeAngle", "steep"], 2, "--var bladeRakeAngle steep: a number is needed"),
+    (["--var", "ballFrictionCoefficient", "rough"], 2, "--var ballFrictionCoefficient rough: a number is needed"),
     (["--var", "bondStrengthRule", "coulomb"], 2,
      "error: bondStrengthRule = coulomb is not a strength rule (valid: tension_cutoff, cohesion, mohr_coulomb)"),
     (["--launcher", run_tillage.soil_file("coarse")], 2,
