@@ -47,7 +47,7 @@ BLADE_INPUT_FILES = ("blade_inputs.in", "tillage.in")
 DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade", "soilUee")
 # Deck files a cached bin was built by: editing one invalidates the cache.
 BIN_DECK_FILES = ("soil_properties.in", "strength_rule.in", "bin_inputs.in", "bin.in", "settle.in",
-                  "soil_model.in", "bonding.in", "tillage.in")
+                  "soil_model.in", "time_step.in", "bonding.in", "tillage.in")
 
 # The reduced scene of the test suite: a small bin of large particles and a
 # shallower cut, about 4.5k particles.
