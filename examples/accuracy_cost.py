@@ -20,14 +20,14 @@ import hashlib
 import json
 import math
 import os
-import platform
 import random
 import subprocess
 import sys
 import time
 
+import soil_tools
+
 EXAMPLES_DIR = os.path.dirname(os.path.abspath(__file__))
-REPO_DIR = os.path.dirname(EXAMPLES_DIR)
 SOILS = ("coarse", "fine")
 DEFAULT_DIAMETER = 0.018        # m, the decks' particleDiameter
 DEFAULT_BOND_STIFFNESS = 1e7    # Pa/m, the decks' bondNormalStiffness and bondShearStiffness
@@ -37,10 +37,6 @@ DEFAULT_SEED = 15485863         # the decks' particleSeed
 REDUCED_DIAMETER = 0.02
 RECORD_VERSION = 2  # of the cached run records: a new field is a new version
 PRESET_TARGETS = (("quick", 0.15), ("default", 0.05), ("converged", 0.02))
-
-
-class StudyError(Exception):
-    """A user error: reported in one line, exit status 2."""
 
 
 # ----------------------------------------------------------------------------- the plan
@@ -97,36 +93,12 @@ def study_plan(soil, quick):
 
 # ----------------------------------------------------------------------------- running
 
-def file_digest(paths):
-    digest = hashlib.sha256()
-    for path in paths:
-        digest.update(path.encode())
-        with open(path, "rb") as handle:
-            digest.update(handle.read())
-    return digest.hexdigest()[:16]
-
-
-def find_launcher(given):
-    for candidate in (given, os.environ.get("SOIL_LAUNCHER"), os.path.join(REPO_DIR, "build", "liggghts-soil")):
-        if candidate and os.path.isfile(candidate) and os.access(candidate, os.X_OK):
-            return os.path.abspath(candidate)
-    raise StudyError("liggghts-soil not found: give --launcher, set SOIL_LAUNCHER or build into build/")
-
-
-def build_digest(launcher):
-    """The launcher and the plugin library next to it (a rebuilt plugin is another build)."""
-    folder = os.path.dirname(launcher)
-    libraries = sorted(os.path.join(folder, name) for name in os.listdir(folder)
-                       if name.startswith("libliggghts_soil") and name.endswith(".so"))
-    return file_digest([launcher] + libraries)
-
-
 def deck_digest(soil):
     common = os.path.join(EXAMPLES_DIR, "common")
     files = sorted(os.path.join(common, name) for name in os.listdir(common) if name.endswith(".in"))
     files += [os.path.join(EXAMPLES_DIR, "%s_soil" % soil, "soil.in"),
               os.path.join(EXAMPLES_DIR, "run_tillage.py")]
-    return file_digest(files)
+    return soil_tools.file_digest(files)
 
 
 class Runner:
@@ -134,9 +106,9 @@ class Runner:
 
     def __init__(self, soil, options):
         self.soil, self.options = soil, options
-        self.launcher = find_launcher(options.launcher)
+        self.launcher = soil_tools.find_tool("launcher", options.launcher)
         self.identity = {"record": RECORD_VERSION, "soil": soil, "quick": options.quick, "ranks": options.ranks,
-                         "decks": deck_digest(soil), "build": build_digest(self.launcher)}
+                         "decks": deck_digest(soil), "build": soil_tools.build_digest(self.launcher)}
         self.cache_dir = os.path.join(options.cache_dir, soil)
         os.makedirs(self.cache_dir, exist_ok=True)
         self.ran = 0
@@ -167,7 +139,8 @@ class Runner:
                               errors="replace")
         wall = time.time() - started
         if proc.returncode != 0:
-            raise StudyError("run %s failed (rc %d): %s" % (key, proc.returncode, proc.stdout.strip()[-800:]))
+            raise soil_tools.SoilError("run %s failed (rc %d): %s" % (key, proc.returncode, proc.stdout.strip()[-800:]),
+                                       soil_tools.RUN_FAILURE)
         with open(os.path.join(output, "result.json")) as handle:
             result = json.load(handle)
         record = {"inputs": inputs, "wall_s": wall, "draught_mean_N": result["draught_mean_N"],
@@ -572,7 +545,7 @@ def main(argv=None):
     parser.add_argument("--ranks", type=int, default=2)
     parser.add_argument("--seeds", type=int, default=None, help="seeds per point (default 2, quick 1)")
     parser.add_argument("--default-seeds", type=int, default=5, help="seeds at the default point (default 5)")
-    parser.add_argument("--launcher", help="liggghts-soil (default $SOIL_LAUNCHER, then build/)")
+    parser.add_argument("--launcher", help="liggghts-soil (default $SOIL_LAUNCHER, PATH, build/)")
     parser.add_argument("--output-dir", default=EXAMPLES_DIR,
                         help="where accuracy/ and ACCURACY.md go (default examples/)")
     parser.add_argument("--cache-dir", default=os.path.join(EXAMPLES_DIR, "output", "accuracy"))
@@ -581,29 +554,25 @@ def main(argv=None):
         options.seeds = 1 if options.quick else 2
     if options.quick:
         options.default_seeds = min(options.default_seeds, options.seeds)
-    try:
-        if options.budget_minutes <= 0:
-            raise StudyError("--budget-minutes must be > 0 (got %g)" % options.budget_minutes)
-        if options.ranks < 1 or options.seeds < 1:
-            raise StudyError("--ranks and --seeds must be >= 1")
-        options.default_wall = 10.0 if options.quick else 40.0
-        folder = os.path.join(options.output_dir, "accuracy")
-        os.makedirs(folder, exist_ok=True)
-        studies = []
-        for soil in (SOILS if options.soil == "both" else (options.soil,)):
-            records, skipped, identity = run_study(soil, options, print)
-            if not records:
-                raise StudyError("%s: no run fitted in the budget" % soil)
-            study = analyse(soil, records, skipped, identity)
-            write_runs_csv(os.path.join(folder, "%s_runs.csv" % soil), records, study["reference_N"])
-            studies.append((study, plot(study, folder)))
-        write_report(os.path.join(options.output_dir, "ACCURACY.md"), studies, options)
-    except StudyError as failure:
-        print("accuracy_cost.py: error: %s" % failure, file=sys.stderr)
-        return 2
+    if options.budget_minutes <= 0:
+        raise soil_tools.SoilError("--budget-minutes must be > 0 (got %g)" % options.budget_minutes)
+    if options.ranks < 1 or options.seeds < 1:
+        raise soil_tools.SoilError("--ranks and --seeds must be >= 1")
+    options.default_wall = 10.0 if options.quick else 40.0
+    folder = os.path.join(options.output_dir, "accuracy")
+    os.makedirs(folder, exist_ok=True)
+    studies = []
+    for soil in (SOILS if options.soil == "both" else (options.soil,)):
+        records, skipped, identity = run_study(soil, options, print)
+        if not records:
+            raise soil_tools.SoilError("%s: no run fitted in the budget" % soil)
+        study = analyse(soil, records, skipped, identity)
+        write_runs_csv(os.path.join(folder, "%s_runs.csv" % soil), records, study["reference_N"])
+        studies.append((study, plot(study, folder)))
+    write_report(os.path.join(options.output_dir, "ACCURACY.md"), studies, options)
     print("wrote %s and %s" % (os.path.join(options.output_dir, "ACCURACY.md"), folder))
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(soil_tools.run_main("accuracy_cost.py", main))
