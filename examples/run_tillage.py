@@ -5,7 +5,7 @@ beside the Universal Earthmoving Equation's, for the coarse or the fine soil.
 
     python3 examples/run_tillage.py --soil coarse [--ranks 2] [--var NAME VALUE ...]
         [--launcher PATH] [--blade PATH] [--uee PATH] [--output-dir DIR]
-        [--cache-dir DIR] [--reduced]
+        [--cache-dir DIR] [--reduced] [--bin-ranks N]
 
 The deck's inputs, their units and defaults are read from the decks themselves
 (examples/<soil>_soil/soil.in and examples/common/*_inputs.in, soil_properties.in,
@@ -401,13 +401,17 @@ def cut_summary(lines, log_path):
 
 
 def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
-             output_dir=None, cache_dir=None, reduced=False, report=print):
+             output_dir=None, cache_dir=None, reduced=False, report=print, bin_ranks=None):
     """Runs one tillage case and returns a dict of results: the steady draught
     (draught_mean_N, draught_std_N, its window and sample count), vertical
     mean, bulk density, particle counts, UEE draughts, wall times, file paths.
     Raises soil_tools.SoilError on failure (exit_code 2: bad input or a missing
-    tool; 1: a run failed)."""
+    tool; 1: a run failed). bin_ranks: the ranks that settle and bond the bin (default
+    `ranks`), so that cuts on different numbers of ranks can start from one bin."""
     given, classes = case_inputs(soil, variables, ranks, reduced)
+    bin_ranks = ranks if bin_ranks is None else bin_ranks
+    if int(bin_ranks) < 1:
+        raise SoilError("--bin-ranks must be >= 1 (got %s)" % bin_ranks)
     launcher = soil_tools.find_tool("launcher", launcher)
     blade = soil_tools.find_tool("blade", blade)
     uee = soil_tools.find_tool("uee", uee)
@@ -418,7 +422,7 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
     deck_variables = dict(given, soilBlade=blade, soilUee=uee)
 
     started = time.time()
-    bin_dir = cached_bin(soil, classes, deck_variables, ranks, launcher, cache_dir,
+    bin_dir = cached_bin(soil, classes, deck_variables, bin_ranks, launcher, cache_dir,
                          os.path.join(output_dir, "bin.log"), report)
     bin_seconds = time.time() - started
     cut_variables = {name: value for name, value in deck_variables.items() if name not in classes["bin"]}
@@ -520,9 +524,10 @@ def main(argv=None):
     parser.add_argument("--output-dir", help="default examples/output/<soil>_soil[_reduced]")
     parser.add_argument("--cache-dir", help="settled bins (default $SOIL_BIN_CACHE or examples/output/bins)")
     parser.add_argument("--reduced", action="store_true", help="the small test scene")
+    parser.add_argument("--bin-ranks", type=int, help="MPI ranks of the bin stage (default --ranks)")
     args = parser.parse_args(argv)
     result = run_case(args.soil, dict(args.var), args.ranks, args.launcher, args.blade, args.uee,
-                      args.output_dir, args.cache_dir, args.reduced)
+                      args.output_dir, args.cache_dir, args.reduced, bin_ranks=args.bin_ranks)
     print(summary(result))
     return 0
 

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The active zone (fix active_zone/mesh, examples/common/active_zone.in) on
 the reduced tillage scene (examples/run_tillage.py --reduced, coarse soil, a
-fresh bin cache), cut with the zone on 2 ranks, off on 2 ranks and on 1 and 4 ranks:
+fresh bin cache), cut with the zone on 2 ranks, off on 2 ranks and on 1 and 4 ranks
+(the cuts on 1 and 4 ranks start from the bin built on 2, --bin-ranks 2):
   - L printed at the start of the cut is activeZoneSafetyFactor x
     D (cot alpha + cot beta*), with beta* from soil-uee --csv;
   - frozen particles never move: their largest displacement since the start
@@ -25,7 +26,7 @@ import subprocess
 import tempfile
 
 import decktest
-from check_tillage_reduced import driver, run_case
+from check_tillage_reduced import RANKS, driver, run_case
 
 # Relative bound on |draught(zone) - draught(no zone)| / draught(no zone). The
 # zone perturbs the cut as a new insertion seed does, and on the reduced scene
@@ -142,7 +143,7 @@ def test():
 
     for ranks in (1, 4):
         ranks_dir = "%s-%d" % (serial_dir, ranks)
-        code, _ = driver(ranks_dir, cache, ranks=ranks)
+        code, _ = driver(ranks_dir, cache, "--bin-ranks", str(RANKS), ranks=ranks)
         decktest.require(code == 0, "the zone case on %d ranks runs (exit %d)" % (ranks, code))
         decktest.require(read_log(ranks_dir) == zone_log,
                          "%d and 2 ranks: the same particles frozen and activated at the same steps (%d rows)"

@@ -106,12 +106,19 @@ def check_deck_inputs():
                                examples, "-var", name, value], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                               encoding="utf-8", errors="replace", timeout=120, cwd=tempfile.gettempdir())
         decktest.require("ERROR: " + message in proc.stdout, "deck by hand: %s %s stops with '%s'" % (name, value, message))
-    for name, value in (("rollingFriction", "epsd9"), ("bondBending", "yes"), ("bondTwisting", "1")):
+    workdir = tempfile.mkdtemp(prefix="soil-rolling-driver-")
+    for name, value, message in (
+            ("rollingFriction", "epsd9", "rollingFriction = epsd9 is not a rolling model (valid: none, cdt, epsd, epsd2, epsd3)"),
+            ("bondBending", "yes", "bondBending = yes is not on or off"),
+            ("bondTwisting", "1", "bondTwisting = 1 is not on or off")):
         proc = subprocess.run([sys.executable, os.path.join(examples, "run_tillage.py"), "--soil", "coarse",
-                               "--var", name, value], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                              encoding="utf-8", errors="replace", timeout=120)
-        decktest.require(proc.returncode == 2 and "--var %s %s: valid values are" % (name, value) in proc.stdout,
-                         "driver: --var %s %s refused with the valid values (exit %d)" % (name, value, proc.returncode))
+                               "--reduced", "--var", name, value, "--output-dir", os.path.join(workdir, "out"),
+                               "--cache-dir", os.path.join(workdir, "bins")], stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, encoding="utf-8", errors="replace", timeout=300)
+        decktest.require(proc.returncode == 2 and message in proc.stdout,
+                         "driver: --var %s %s refused by the deck with %r (exit %d)"
+                         % (name, value, message, proc.returncode))
+    decktest.cleanup(workdir)
 
 
 SUBTESTS = {"parallel_bond": lambda: check_model("parallel_bond"),
