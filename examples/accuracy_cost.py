@@ -36,6 +36,7 @@ DEFAULT_SEED = 15485863         # the decks' particleSeed
 # The reduced scene of run_tillage.py --reduced has d = 20 mm.
 REDUCED_DIAMETER = 0.02
 RECORD_VERSION = 2  # of the cached run records: a new field is a new version
+ORDER_RANGE = (50, 400)  # orders p of the extrapolation searched, in hundredths
 PRESET_TARGETS = (("quick", 0.15), ("default", 0.05), ("converged", 0.02))
 
 
@@ -187,7 +188,7 @@ def run_study(soil, options, report):
             record = runner.cached(run_inputs)
             if record is None:
                 expected = predicted_wall(done, run_inputs, options.default_wall)
-                if time.time() + expected > deadline:
+                if options.report_only or time.time() + expected > deadline:
                     skipped.append((knob, value, seed, expected))
                     report("skipped %s = %g seed %d: expected %.0f s, budget left %.0f s"
                            % (knob, value, seed, expected, deadline - time.time()))
@@ -249,7 +250,7 @@ def richardson(sizes):
 
     def fit(points):
         best = None
-        for step in range(10, 401, 5):
+        for step in range(ORDER_RANGE[0], ORDER_RANGE[1] + 1, 5):
             p = step / 100.0
             w = [1.0 / max(e, 1e-9) ** 2 for _, _, e in points]
             x = [d ** p for d, _, _ in points]
@@ -273,17 +274,18 @@ def richardson(sizes):
     mean = sum(draws) / len(draws)
     spread = math.sqrt(sum((v - mean) ** 2 for v in draws) / (len(draws) - 1))
     return {"F0_N": f0, "F0_error_N": spread, "order": order, "coefficient": coefficient,
-            "chi2": chi2, "dof": len(sizes) - 3}
+            "chi2": chi2, "dof": len(sizes) - 3,
+            "at_edge": order in (ORDER_RANGE[0] / 100.0, ORDER_RANGE[1] / 100.0)}
 
 
 def reference(rows):
     sizes = sorted((r["value"], r["draught_N"], r["error_N"]) for r in rows
                    if r["knob"] == "particleDiameter")
     extrapolated = richardson(sizes)
-    if extrapolated:
+    if extrapolated and not extrapolated["at_edge"]:
         return extrapolated["F0_N"], extrapolated["F0_error_N"], extrapolated, sizes
     finest = sizes[0]
-    return finest[1], finest[2], None, sizes
+    return finest[1], finest[2], extrapolated, sizes
 
 
 def pareto(rows):
@@ -398,8 +400,9 @@ def plot(study, folder):
         grid = [sizes[-1][0] * k / 50.0 for k in range(0, 51)]
         axes.plot([d * 1e3 for d in grid],
                   [extrapolation["F0_N"] + extrapolation["coefficient"] * d ** extrapolation["order"] for d in grid],
-                  "-", label="F0 + C d^%.2f, F0 = %.0f ± %.0f N" % (extrapolation["order"], extrapolation["F0_N"],
-                                                                   extrapolation["F0_error_N"]))
+                  "-", label="F0 + C d^%.2f, F0 = %.0f ± %.0f N%s" % (
+                      extrapolation["order"], extrapolation["F0_N"], extrapolation["F0_error_N"],
+                      " (order at the edge: not used)" if extrapolation["at_edge"] else ""))
     narrow, wide = study["uee"]
     axes.axhline(narrow, color="C3", ls="--", label="UEE narrow %.0f N" % narrow)
     axes.axhline(wide, color="C2", ls=":", label="UEE wide %.0f N" % wide)
@@ -433,19 +436,27 @@ def effects_section():
     return text[start:end] + "\n"
 
 
-def study_section(study, files, budget):
+def study_section(study, files, budget, report_only):
     lines = ["## %s soil" % study["soil"].capitalize(), ""]
     ref = study["reference_N"]
     extrapolation = study["extrapolation"]
+    fit_text = ""
     if extrapolation:
-        lines.append("Reference: F0 = %.1f ± %.1f N, the size runs extrapolated to d → 0 as F0 + C·d^p with "
-                     "p = %.2f fitted (weighted least squares over the orders 0.1–4; the error of F0 from 200 "
-                     "refits of the means drawn within their standard errors; χ² = %.2f on %d degrees of freedom)."
-                     % (ref, study["reference_error_N"], extrapolation["order"], extrapolation["chi2"],
-                        extrapolation["dof"]))
+        fit_text = ("F0 + C·d^p fitted to the size runs by weighted least squares over the orders %g–%g: "
+                    "p = %.2f, F0 = %.1f ± %.1f N (its error from 200 refits of the means drawn within their "
+                    "standard errors), χ² = %.2f on %d degrees of freedom"
+                    % (ORDER_RANGE[0] / 100.0, ORDER_RANGE[1] / 100.0, extrapolation["order"],
+                       extrapolation["F0_N"], extrapolation["F0_error_N"], extrapolation["chi2"], extrapolation["dof"]))
+    if extrapolation and not extrapolation["at_edge"]:
+        lines.append("Reference: the extrapolation to d → 0, %s." % fit_text)
+    elif extrapolation:
+        lines.append("Reference: the finest size, %.1f ± %.1f N, because the extrapolation is not to be trusted: "
+                     "%s, an order at the edge of the range (the draught has not entered its asymptotic range "
+                     "at these sizes). Every error below is therefore relative to the finest run, a lower bound "
+                     "of the error against the converged draught." % (ref, study["reference_error_N"], fit_text))
     else:
-        lines.append("Reference: the finest size, %.1f ± %.1f N (fewer than three sizes ran: no extrapolation)."
-                     % (ref, study["reference_error_N"]))
+        lines.append("Reference: the finest size, %.1f ± %.1f N (fewer than three sizes ran: no extrapolation); "
+                     "the errors below are lower bounds." % (ref, study["reference_error_N"]))
     lines += ["", "| knob | value | seeds | particles | draught (N) | ± (N) | seed spread (N) | error | wall (s) |",
               "|---|---|---|---|---|---|---|---|---|"]
     for r in study["rows"]:
@@ -478,7 +489,10 @@ def study_section(study, files, budget):
         lines += ["", "Seeds: at the default point %d seeds give %.1f N with a spread of %.1f N; the "
                   "standard error of a mean over n seeds is %.1f N/√n (n = 2: %.1f N, 4: %.1f N)."
                   % (len(values), mean, spread, spread, spread / math.sqrt(2), spread / 2)]
-    lines += ["", "Presets chosen from the Pareto front (the cheapest point within each error):", "",
+    trusted = extrapolation is not None and not extrapolation["at_edge"]
+    lines += ["", "Presets chosen from the Pareto front (the cheapest point within each error)%s:" % (
+        "" if trusted else "; with the finest run as the reference they are optimistic, candidates to "
+        "check against a finer run, not presets to ship"), "",
               "| preset | target | inputs | error | wall (s) | particles |", "|---|---|---|---|---|---|"]
     for name, target, row in presets(study):
         if row is None:
@@ -490,8 +504,9 @@ def study_section(study, files, budget):
                                                                        100 * row["rel_error"], row["wall_s"],
                                                                        row["particles"]))
     if study["skipped"]:
-        lines += ["", "Left out over the budget of %g min (predicted wall time from the cost law): %s."
-                  % (budget, ", ".join("%s = %g seed %d (%.0f s)" % s for s in study["skipped"]))]
+        why = ("not in the cache (`--report-only` runs nothing)" if report_only else
+               "left out over the budget of %g min (predicted wall time from the cost law)" % budget)
+        lines += ["", "Points %s: %s." % (why, ", ".join("%s = %g seed %d (%.0f s)" % s for s in study["skipped"]))]
     lines += ["", "![error against cost](accuracy/%s)" % os.path.basename(files["map"]),
               "![draught against particle size](accuracy/%s)" % os.path.basename(files["size"]), ""]
     return lines
@@ -511,14 +526,18 @@ def write_report(path, studies, options):
                  datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M"), cpu, os.cpu_count() or 0,
                  os.getloadavg()[0]),
              "", "    python3 examples/accuracy_cost.py --soil %s --budget-minutes %g%s" % (
-                 options.soil, options.budget_minutes, " --quick" if options.quick else ""),
+                 options.soil, options.budget_minutes,
+                 (" --quick" if options.quick else "") + (" --report-only" if options.report_only else "")),
              "", "Particle size is varied with size-independent bulk properties (examples/README.md, "
              "\"Accuracy and cost\"): K_n ∝ d, bond stiffness per area ∝ 1/d, bond strengths in Pa and "
              "the bulk density unchanged. Wall times are whole runs (settling, bonding and cut) of "
              "`examples/run_tillage.py` on %d MPI ranks of a shared machine: compare them as ratios." % options.ranks,
              ""]
+    finished = sorted(m["finished"] for study, _ in studies for r in study["rows"] for m in r["members"])
+    if finished:
+        lines += ["The runs finished between %s and %s (local time of the machine)." % (finished[0], finished[-1]), ""]
     for study, files in studies:
-        lines += study_section(study, files, options.budget_minutes)
+        lines += study_section(study, files, options.budget_minutes, options.report_only)
     lines += ["## Effects: what each costs", "",
               "From the effects benchmark (`tests/benchmarks/effects.sh`, examples/README.md \"Cost of each "
               "effect\"): an effect's cost beside what it changes in the coarse draught, to set against the "
@@ -549,6 +568,8 @@ def main(argv=None):
     parser.add_argument("--output-dir", default=EXAMPLES_DIR,
                         help="where accuracy/ and ACCURACY.md go (default examples/)")
     parser.add_argument("--cache-dir", default=os.path.join(EXAMPLES_DIR, "output", "accuracy"))
+    parser.add_argument("--report-only", action="store_true",
+                        help="write the files from the cached runs only, running nothing")
     options = parser.parse_args(argv)
     if options.seeds is None:
         options.seeds = 1 if options.quick else 2
