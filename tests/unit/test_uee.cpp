@@ -105,7 +105,7 @@ WedgeBalance solveWedgeBalance(double rake, double soilToolFriction, double inte
 
 // ---------------------------------------------------------------------------------------------------------------
 
-TEST(UniversalEarthmoving, BriefCheckVectorAtFixedFailureAngle) {
+TEST(UniversalEarthmoving, WedgeFactorsAtFixedFailureAngle) {
   const WedgeAngles angles{radians(45), radians(23), radians(35)};
   const double beta = radians(30);
   const EarthmovingTerms n = soiluee::wideBladeFactors(angles, beta);
