@@ -21,6 +21,7 @@ import json
 import math
 import os
 import random
+import statistics
 import subprocess
 import sys
 import time
@@ -165,7 +166,7 @@ def predicted_wall(done, inputs, default_wall):
     for record in done:
         if record["knob"] == "particleDiameter":
             sizes.setdefault(float(record["inputs"]["particleDiameter"]), []).append(record["wall_s"])
-    points = [(math.log(s), math.log(sum(w) / len(w))) for s, w in sizes.items()]
+    points = [(math.log(s), math.log(statistics.mean(w))) for s, w in sizes.items()]
     if len(points) >= 2:
         slope, intercept = line_fit(points)
         wall = math.exp(intercept + slope * math.log(d))
@@ -219,7 +220,7 @@ def mean_and_error(values, within_errors):
     n = len(values)
     mean = sum(values) / n
     if n >= 2:
-        spread = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
+        spread = statistics.stdev(values)
         return mean, spread / math.sqrt(n), spread
     return mean, within_errors[0], float("nan")
 
@@ -235,8 +236,8 @@ def grouped(records):
         mean, error, spread = mean_and_error([r["draught_mean_N"] for r in members], within)
         rows.append({"knob": knob, "value": value, "seeds": len(members), "draught_N": mean,
                      "error_N": error, "seed_spread_N": spread,
-                     "wall_s": sum(r["wall_s"] for r in members) / len(members),
-                     "particle_steps": sum(r["particle_steps"] for r in members) / len(members),
+                     "wall_s": statistics.mean(r["wall_s"] for r in members),
+                     "particle_steps": statistics.mean(r["particle_steps"] for r in members),
                      "particles": members[0]["particles"], "members": members})
     return rows
 
@@ -271,8 +272,7 @@ def richardson(sizes):
     draws = []
     for _ in range(200):
         draws.append(fit([(d, generator.gauss(m, e), e) for d, m, e in sizes])[2])
-    mean = sum(draws) / len(draws)
-    spread = math.sqrt(sum((v - mean) ** 2 for v in draws) / (len(draws) - 1))
+    spread = statistics.stdev(draws)
     return {"F0_N": f0, "F0_error_N": spread, "order": order, "coefficient": coefficient,
             "chi2": chi2, "dof": len(sizes) - 3,
             "at_edge": order in (ORDER_RANGE[0] / 100.0, ORDER_RANGE[1] / 100.0)}
@@ -308,11 +308,9 @@ def window_study(records, lengths):
             end = max(x for x, _ in series)
             window = [f for x, f in series if end - length <= x <= end]
             if window:
-                means.append(sum(window) / len(window))
+                means.append(statistics.mean(window))
         if len(means) >= 2:
-            mean = sum(means) / len(means)
-            spread = math.sqrt(sum((m - mean) ** 2 for m in means) / (len(means) - 1))
-            rows.append((length, mean, spread, len(means)))
+            rows.append((length, statistics.mean(means), statistics.stdev(means), len(means)))
     return rows
 
 
@@ -484,8 +482,7 @@ def study_section(study, files, budget, report_only):
     seeds = study["default_seeds"]
     if len(seeds) >= 2:
         values = [r["draught_mean_N"] for r in seeds]
-        mean = sum(values) / len(values)
-        spread = math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1))
+        mean, spread = statistics.mean(values), statistics.stdev(values)
         lines += ["", "Seeds: at the default point %d seeds give %.1f N with a spread of %.1f N; the "
                   "standard error of a mean over n seeds is %.1f N/√n (n = 2: %.1f N, 4: %.1f N)."
                   % (len(values), mean, spread, spread, spread / math.sqrt(2), spread / 2)]

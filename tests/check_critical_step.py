@@ -23,15 +23,7 @@ BAD_INPUTS = [
 def closed_form():
     """normal, shear, bending, twist, critical (s) of two equal bonded spheres."""
     mass = DENSITY * 4 / 3 * math.pi * RADIUS ** 3
-    inertia = 0.4 * mass * RADIUS ** 2
-    bond_radius = BOND_RM * RADIUS
-    area = math.pi * bond_radius ** 2
-    normal = (KN + BOND_KN * area) * 2 / mass
-    shear = (KT + BOND_KS * area) * (2 / mass + 2 * RADIUS ** 2 / inertia)
-    bending = BOND_KN * math.pi * bond_radius ** 4 / 4 * 2 / inertia
-    twist = BOND_KS * math.pi * bond_radius ** 4 / 2 * 2 / inertia
-    fastest = max(normal, twist, shear + bending)
-    return [1 / math.sqrt(w) for w in (normal, shear, bending, twist, fastest)]
+    return decktest.bonded_pair_time_steps(mass, RADIUS, mass, RADIUS, KN, KT, BOND_KN, BOND_KS, BOND_RM)
 
 
 def test():

@@ -7,6 +7,7 @@ what they write. Entry points:
 The tools are found as examples/soil_tools.py finds them; CTest sets their
 environment variables (SOIL_LAUNCHER, SOIL_PRELOAD_LIBRARY, SOIL_STOCK_LIGGGHTS,
 SOIL_OVERLAY, SOIL_BLADE, SOIL_UEE)."""
+import math
 import os
 import shutil
 import sys
@@ -88,3 +89,21 @@ def main(test):
 def cleanup(workdir):
     if not os.environ.get("SOIL_KEEP_TEST_OUTPUT"):
         shutil.rmtree(workdir, ignore_errors=True)
+
+
+def bonded_pair_time_steps(mass_a, radius_a, mass_b, radius_b, contact_kn, contact_kt, bond_kn, bond_ks,
+                           bond_rm):
+    """1/omega (s) of the normal, shear, bending and twist modes of two bonded spheres and the
+    critical step, the smallest with shear and bending combined: the closed forms of the kernel's
+    bondCriticalTimeSteps (src_extension/README.md, "Critical time step")."""
+    inertia_a, inertia_b = 0.4 * mass_a * radius_a ** 2, 0.4 * mass_b * radius_b ** 2
+    bond_radius = bond_rm * min(radius_a, radius_b)
+    area = math.pi * bond_radius ** 2
+    inverse_mass = 1 / mass_a + 1 / mass_b
+    inverse_inertia = 1 / inertia_a + 1 / inertia_b
+    rolling = radius_a ** 2 / inertia_a + radius_b ** 2 / inertia_b
+    normal = (contact_kn + bond_kn * area) * inverse_mass
+    shear = (contact_kt + bond_ks * area) * (inverse_mass + rolling)
+    bending = bond_kn * math.pi * bond_radius ** 4 / 4 * inverse_inertia
+    twist = bond_ks * math.pi * bond_radius ** 4 / 2 * inverse_inertia
+    return [1 / math.sqrt(w) for w in (normal, shear, bending, twist, max(normal, twist, shear + bending))]

@@ -316,18 +316,9 @@ def critical_step_closed_form(spheres, variables_by_pair):
     for a in types:
         for b in types:
             (mass_a, radius_a), (mass_b, radius_b) = smallest[a], smallest[b]
-            inertia_a, inertia_b = 0.4 * mass_a * radius_a ** 2, 0.4 * mass_b * radius_b ** 2
             p = variables_by_pair(a, b)
-            bond_radius = p["bondRm"] * min(radius_a, radius_b)
-            area = math.pi * bond_radius ** 2
-            inverse_mass = 1 / mass_a + 1 / mass_b
-            inverse_inertia = 1 / inertia_a + 1 / inertia_b
-            rolling = radius_a ** 2 / inertia_a + radius_b ** 2 / inertia_b
-            normal = (p["contactKn"] + p["bondKn"] * area) * inverse_mass
-            shear = (p["contactKt"] + p["bondKs"] * area) * (inverse_mass + rolling)
-            bending = p["bondKn"] * math.pi * bond_radius ** 4 / 4 * inverse_inertia
-            twist = p["bondKs"] * math.pi * bond_radius ** 4 / 2 * inverse_inertia
-            steps.append(1 / math.sqrt(max(normal, twist, shear + bending)))
+            steps.append(decktest.bonded_pair_time_steps(mass_a, radius_a, mass_b, radius_b, p["contactKn"],
+                                                         p["contactKt"], p["bondKn"], p["bondKs"], p["bondRm"])[4])
     return min(steps)
 
 
