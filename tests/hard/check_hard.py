@@ -143,6 +143,16 @@ def run_for_error(deck, variables, ranks=1, timeout=120):
     return proc.stdout
 
 
+def energy_rows_written(workdir):
+    """Data lines of a failed run's energy.dat. An MPI abort may lose fix print's unflushed
+    title line, so a missing title is no error here."""
+    path = os.path.join(workdir, "energy.dat")
+    if not os.path.exists(path):
+        return []
+    with open(path) as handle:
+        return [line for line in handle if line.strip() and not line.startswith("#")]
+
+
 def screen_text(workdir):
     with open(os.path.join(workdir, "log.liggghts"), errors="replace") as handle:
         return handle.read()
@@ -274,8 +284,8 @@ def check_periodic():
     for ranks in (1, 2):
         workdir = run_scene("periodic.in", spheres, variables, ranks, margin=0.0,
                             expect_error="does not support periodic boundaries")
-        rows = decktest.read_table(os.path.join(workdir, "energy.dat"))["step"]
-        decktest.require(not rows, "periodic box refused before the first step on %d ranks" % ranks)
+        decktest.require(not energy_rows_written(workdir),
+                         "periodic box refused before the first step on %d ranks" % ranks)
         decktest.cleanup(workdir)
 
 
@@ -369,8 +379,8 @@ def check_time_step():
                        "model's critical step from each type's own mass and radius (s)")
     workdir = run_scene("polydisperse_block.in", spheres, dict(variables, dt=1.01 * critical, steps=10),
                         expect_error="above the critical time step")
-    rows = decktest.read_table(os.path.join(workdir, "energy.dat"))["step"]
-    decktest.require(not rows, "at 1.01 x the critical step the run stops before its first step")
+    decktest.require(not energy_rows_written(workdir),
+                     "at 1.01 x the critical step the run stops before its first step")
     decktest.cleanup(workdir)
     check_block_run(variables, 0.9 * critical, 100000, "0.9 x critical step")
 
