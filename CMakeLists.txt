@@ -67,12 +67,17 @@ message(STATUS "ABI guard: class layouts of ${LIGGGHTS_LIBRARY} match")
 unset(SOIL_ABI_RUN CACHE)
 
 # --- the bond physics kernel: plain C++ headers, no LIGGGHTS ----------------
-# g++'s pairwise (SLP) vectoriser packs the bond kernel's 3-vectors into shuffles that cost more
-# than they save: 7 % faster without (soil-kernel-benchmark). Results are the same bits either way.
+# The bond batch runs in SIMD lanes (parallel_bond_kernel.h, BondBatch): square roots vectorise
+# only without errno, and no multiply-add may be fused, so that the AVX-512, AVX2 and SSE2 variants
+# and the one-bond path give the same bits. g++'s pairwise (SLP) vectoriser packs the kernel's
+# 3-vectors into shuffles that cost more than they save (soil-kernel-benchmark); bits unchanged.
 add_library(soil_bond_kernel INTERFACE)
 target_include_directories(soil_bond_kernel INTERFACE "${SOIL_EXTENSION_DIR}")
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(SOIL_KERNEL_COMPILE_OPTIONS -fno-math-errno -ffp-contract=off)
+endif()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set(SOIL_KERNEL_COMPILE_OPTIONS -fno-tree-slp-vectorize)
+  list(APPEND SOIL_KERNEL_COMPILE_OPTIONS -fno-tree-slp-vectorize)
 endif()
 target_compile_options(soil_bond_kernel INTERFACE ${SOIL_KERNEL_COMPILE_OPTIONS})
 

@@ -182,6 +182,14 @@ class ParallelBondCohesion : public CohesionModelBase {
   }
 
  private:
+  // An intact bond met in the pair loop, advanced in endPass. A is the lower-tag atom.
+  struct PendingBond {
+    double *history;
+    int *contactFlags;
+    int a, b;  // local or ghost indices
+    int itype, jtype;
+  };
+
   soilbond::BondParameters &pairParameters(int a, int b)
   {
     return parameters[a * (ntypes + 1) + b];
@@ -467,6 +475,9 @@ class ParallelBondCohesion : public CohesionModelBase {
       twisting ? advancePendingBonds<false, true, kScatter>() : advancePendingBonds<false, false, kScatter>();
   }
 
+  // The intact bonds in batches: gathered into the kernel's structure of arrays, advanced in SIMD
+  // lanes, then stored and applied one by one; breaks, non-finite input and the reach guard take
+  // the one-bond path.
   template <bool kBending, bool kTwisting, bool kScatter>
   void advancePendingBonds()
   {
@@ -479,59 +490,75 @@ class ParallelBondCohesion : public CohesionModelBase {
     const int factorSlot = strengthFactorSlot;
     const soilbond::BondParameters *typePairs = &parameters[0];
     const int typeStride = ntypes + 1;
-    for (size_t k = 0; k < pendingBonds.size(); k++) {
-      const PendingBond &bond = pendingBonds[k];
-      const int a = bond.a, b = bond.b;
-      const soilbond::ParticleKinematics kinematicsA = {x[a], v[a], omega[a], radius[a]};
-      const soilbond::ParticleKinematics kinematicsB = {x[b], v[b], omega[b], radius[b]};
-      const soilbond::BondParameters &params = typePairs[bond.itype * typeStride + bond.jtype];
-      const soilbond::BondGeometry geometry = soilbond::makeBondGeometry(
-          params.bondRadiusMultiplier, kinematicsA.radius, kinematicsB.radius);
-      soilbond::BondState state = soilbond::BondState::fromHistory(bond.history);
-      // Without scatter the constant 1: the kernel's strength products fold away.
-      const double strengthFactor = kScatter ? bond.history[factorSlot] : 1.0;
-      soilbond::BondLoads loads = soilbond::advanceBond<kBending, kTwisting>(
-          state, params, geometry, dt, kinematicsA, kinematicsB, strengthFactor);
-      if (loads.nonFinite) failNonFinite(kinematicsA, kinematicsB, bond.a, bond.b);
-      // After the kernel: a bond it broke in tension never meets the guard.
-      const double radiusSum = kinematicsA.radius + kinematicsB.radius;
-      double delta[3];
-      for (int d = 0; d < 3; d++) delta[d] = kinematicsA.position[d] - kinematicsB.position[d];
-      const double distanceSq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
-      if (loads.breakMode == soilbond::BreakMode::None && distanceSq > guardSq * radiusSum * radiusSum)
-        breakOrStopAtReach(distanceSq, radiusSum, geometry, state, loads, bond.a, bond.b);
-      state.toHistory(bond.history);
-
-      if (loads.breakMode != soilbond::BreakMode::None) {
-        if (bond.contactFlags) *bond.contactFlags &= ~CONTACT_COHESION_MODEL;
-        if (bond.a < nlocal && bondFix) recordBreak(loads, kinematicsA, kinematicsB, bond.a, bond.b);
-        continue;
+    const bool applying = applyForces, tallying = applyForces && pair->evflag;
+    soilbond::BondBatch &lanes = batch;
+    const size_t total = pendingBonds.size();
+    for (size_t first = 0; first < total; first += soilbond::BondBatch::kCapacity) {
+      const int count = static_cast<int>(std::min<size_t>(soilbond::BondBatch::kCapacity, total - first));
+      const PendingBond *bonds = &pendingBonds[first];
+      for (int lane = 0; lane < count; lane++) {
+        const PendingBond &bond = bonds[lane];
+        const int a = bond.a, b = bond.b;
+        const soilbond::ParticleKinematics kinematicsA = {x[a], v[a], omega[a], radius[a]};
+        const soilbond::ParticleKinematics kinematicsB = {x[b], v[b], omega[b], radius[b]};
+        // Without scatter the constant 1: the kernel's strength products fold away.
+        lanes.setLane(lane, kinematicsA, kinematicsB, typePairs[bond.itype * typeStride + bond.jtype],
+                      soilbond::BondState::fromHistory(bond.history), kScatter ? bond.history[factorSlot] : 1.0);
       }
-      if (bondFix) bondFix->countIntactBond(bond.a, bond.b);
-      if (!applyForces) continue;
-      // newton off: each rank adds the pair's forces to its own atoms only.
-      if (a < nlocal) {
-        const double relax = pair->relax(a);
-        f[a][0] += relax * loads.forceOnA.x;
-        f[a][1] += relax * loads.forceOnA.y;
-        f[a][2] += relax * loads.forceOnA.z;
-        torque[a][0] += relax * loads.torqueOnA.x;
-        torque[a][1] += relax * loads.torqueOnA.y;
-        torque[a][2] += relax * loads.torqueOnA.z;
+      soilbond::advanceBondBatch<kBending, kTwisting>(lanes, count, dt);
+      for (int lane = 0; lane < count; lane++) {
+        const PendingBond &bond = bonds[lane];
+        const int a = bond.a, b = bond.b;
+        const double radiusSum = radius[a] + radius[b];
+        // After the kernel: a bond it broke in tension never meets the guard.
+        if (!lanes.holds(lane) || lanes.distanceSq(lane) > guardSq * radiusSum * radiusSum) {
+          finishBondInLane(lane, bond, kScatter ? bond.history[factorSlot] : 1.0);
+          continue;
+        }
+        lanes.storeIntactState(lane, bond.history);
+        if (bondFix) bondFix->countIntactBond(a, b);
+        if (!applying) continue;
+        // newton off: each rank adds the pair's forces to its own atoms only.
+        if (a < nlocal) {
+          const double relax = pair->relax(a);
+          for (int d = 0; d < 3; d++) {
+            f[a][d] += relax * lanes.forceOnA(lane, d);
+            torque[a][d] += relax * lanes.torqueOnA(lane, d);
+          }
+        }
+        if (b < nlocal) {
+          const double relax = pair->relax(b);
+          for (int d = 0; d < 3; d++) {
+            f[b][d] -= relax * lanes.forceOnA(lane, d);
+            torque[b][d] += relax * lanes.torqueOnB(lane, d);
+          }
+        }
+        if (tallying)
+          pair->ev_tally_xyz(a, b, nlocal, 0, 0.0, 0.0, lanes.forceOnA(lane, 0), lanes.forceOnA(lane, 1),
+                             lanes.forceOnA(lane, 2), x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
       }
-      if (b < nlocal) {
-        const double relax = pair->relax(b);
-        f[b][0] -= relax * loads.forceOnA.x;
-        f[b][1] -= relax * loads.forceOnA.y;
-        f[b][2] -= relax * loads.forceOnA.z;
-        torque[b][0] += relax * loads.torqueOnB.x;
-        torque[b][1] += relax * loads.torqueOnB.y;
-        torque[b][2] += relax * loads.torqueOnB.z;
-      }
-      if (pair->evflag)
-        pair->ev_tally_xyz(a, b, nlocal, 0, 0.0, 0.0, loads.forceOnA.x, loads.forceOnA.y,
-                           loads.forceOnA.z, delta[0], delta[1], delta[2]);
     }
+  }
+
+  // A lane whose bond did not simply hold: it broke, met the reach guard, or had non-finite input.
+  SOILBOND_COLD void finishBondInLane(int lane, const PendingBond &bond, double strengthFactor)
+  {
+    const int a = bond.a, b = bond.b;
+    const soilbond::ParticleKinematics kinematicsA = kinematics(a), kinematicsB = kinematics(b);
+    const soilbond::BondParameters &params = pairParameters(bond.itype, bond.jtype);
+    const soilbond::BondGeometry geometry =
+        soilbond::makeBondGeometry(params.bondRadiusMultiplier, kinematicsA.radius, kinematicsB.radius);
+    soilbond::BondState state = batch.state(lane);
+    soilbond::BondLoads loads = batch.loads(lane);
+    const bool holds = soilbond::bondHolds(state, params.strength, geometry, strengthFactor, batch.margins(lane), loads);
+    if (loads.nonFinite) failNonFinite(kinematicsA, kinematicsB, a, b);
+    const double radiusSum = kinematicsA.radius + kinematicsB.radius;
+    if (holds && batch.distanceSq(lane) > reachGuardSq * radiusSum * radiusSum)
+      breakOrStopAtReach(batch.distanceSq(lane), radiusSum, geometry, state, loads, a, b);
+    // Broken here, by the kernel or at the reach: the other outcomes stopped the run above.
+    state.toHistory(bond.history);
+    if (bond.contactFlags) *bond.contactFlags &= ~CONTACT_COHESION_MODEL;
+    if (a < atom->nlocal && bondFix) recordBreak(loads, kinematicsA, kinematicsB, a, b);
   }
 
   // A pair without bond state gets one in the bonding pass, or when both its atoms are among those
@@ -581,14 +608,8 @@ class ParallelBondCohesion : public CohesionModelBase {
   int strengthFactorSlot;  // of the strength factor, relative to the bond state; -1: no scatter
   int ntypes;
   std::vector<soilbond::BondParameters> parameters;  // per type pair
-  // An intact bond met in the pair loop, advanced in endPass. A is the lower-tag atom.
-  struct PendingBond {
-    double *history;
-    int *contactFlags;
-    int a, b;  // local or ghost indices
-    int itype, jtype;
-  };
   std::vector<PendingBond> pendingBonds;
+  soilbond::BondBatch batch;  // the lanes of advancePendingBonds
   bool applyForces;  // the pass adds forces (LIGGGHTS' computeflag)
   FixParallelBondCreate *bondFix;
   bool creating;

@@ -343,8 +343,14 @@ struct BondPlaneTransport {
   Vec3 normal;
   double cosSpin, sinSpin;
 
-  SOILBOND_HOT_INLINE BondPlaneTransport(const Vec3& oldNormal, const Vec3& newNormal, double spinAngle)
-      : swingAxis(oldNormal + newNormal), normal(newNormal) {
+  SOILBOND_HOT_INLINE BondPlaneTransport(const Vec3& oldNormal, const Vec3& newNormal, double spinAngle) {
+    // Component by component: a whole-struct copy here keeps a loop over bonds from vectorising.
+    swingAxis.x = oldNormal.x + newNormal.x;
+    swingAxis.y = oldNormal.y + newNormal.y;
+    swingAxis.z = oldNormal.z + newNormal.z;
+    normal.x = newNormal.x;
+    normal.y = newNormal.y;
+    normal.z = newNormal.z;
     const double t = 0.5 * spinAngle;
     const double swingDenominator = 1.0 + dot(oldNormal, newNormal);
     const double spinDenominator = 1.0 + t * t;
@@ -387,6 +393,115 @@ SOILBOND_COLD inline void breakWithStresses(BondState& state, const BondGeometry
 
 }  // namespace detail
 
+namespace detail {
+
+// The two sides of each strength criterion after a step (derivation: src_extension/README.md, "Break
+// test without division").
+struct BondStepMargins {
+  double normalMargin;  // X = (f·σ̄_c·Ā + F̄_n)·R̄ (N·m)
+  double shearMargin;   // Y = f·c̄·ĀR̄ + max(0, F̄_n)·R̄·tan φ̄ − 2|M̄_n| (N·m)
+  double bendingSq;     // 16|M̄_s|² (N²·m²)
+  double shearSq;       // |F̄_s|²·R̄² (N²·m²)
+};
+
+// One step of an intact bond with no branch in it: the advanced state, the loads the bond applies if
+// it holds, and its strength margins, which bondHolds tests. Straight-line code, so that a loop over
+// bonds (BondBatch) runs it in SIMD lanes with the same operations, and so the same bits, as one bond.
+template <bool kBending, bool kTwisting>
+SOILBOND_HOT_INLINE void stepIntactBond(BondState& state, const BondParameters& params, const BondGeometry& geometry,
+                                        double dt, const Vec3& positionA, const Vec3& positionB,
+                                        const Vec3& velocityA, const Vec3& velocityB, const Vec3& omegaA,
+                                        const Vec3& omegaB, double radiusA, double radiusB, double strengthFactor,
+                                        BondLoads& loads, BondStepMargins& margins) {
+  const Vec3 centreLine = positionB - positionA;
+  const double distance = norm(centreLine);
+  const Vec3 normal = centreLine * (1.0 / distance);
+  // Lever arms of the contact point: armA = (d + r_A − r_B)/2 from A, armB = d − armA from B.
+  const double halfRadiusDifference = 0.5 * (radiusA - radiusB);
+  const double halfDistance = 0.5 * distance;
+  const double armA = halfDistance + halfRadiusDifference;
+  const double armB = halfDistance - halfRadiusDifference;
+
+  // The velocities belong to the middle of the step, so the spin terms use the mid-step normal:
+  // then a rigidly moving pair has no contact-point motion to second order.
+  const Vec3 midNormal = (state.normal + normal) * 0.5;
+  const Vec3 spinSum = omegaA + omegaB;
+  const BondPlaneTransport transport(state.normal, normal, 0.5 * dt * dot(spinSum, midNormal));
+
+  // Spin part of the contact-point velocity of B relative to A is −(armA·ω_A + armB·ω_B)×n; it is
+  // written in sums and differences of the two balls so that swapping A and B negates it bit for
+  // bit, even where the compiler fuses multiply-adds.
+  const Vec3 spinVelocity =
+      cross(spinSum, midNormal) * halfDistance + cross(omegaA - omegaB, midNormal) * halfRadiusDifference;
+  const Vec3 contactVelocity = (velocityB - velocityA) - spinVelocity;
+  const Vec3 shearVelocity = contactVelocity - normal * dot(contactVelocity, normal);
+  const double shearSpring = params.bondShearStiffness * geometry.bondArea;
+  state.shearForce = transport.apply(state.shearForce) - shearVelocity * (shearSpring * dt);
+
+  const Vec3 relativeRotation = (omegaB - omegaA) * dt;
+  const double twistAngle = dot(relativeRotation, normal);
+  if (kTwisting) state.twistMoment -= params.bondShearStiffness * geometry.bondPolarMoment * twistAngle;
+  if (kBending) {
+    const Vec3 bendingAngle = relativeRotation - normal * twistAngle;
+    state.bendingMoment = transport.apply(state.bendingMoment) -
+                          bendingAngle * (params.bondNormalStiffness * geometry.bondMomentOfInertia);
+  }
+
+  state.normal = normal;
+  state.normalForce = -params.bondNormalStiffness * geometry.bondArea * (distance - state.referenceDistance);
+
+  const BondStrengths& strength = params.strength;
+  const double radius = geometry.bondRadius;
+  const double areaRadius = geometry.bondArea * radius;
+  margins.normalMargin = (strength.bondNormalStrength * strengthFactor * geometry.bondArea + state.normalForce) * radius;
+  const double shearCapacity = strength.bondShearStrength * strengthFactor * areaRadius +
+                               std::max(0.0, state.normalForce) * radius * strength.bondShearFriction;
+  margins.shearMargin = kTwisting ? shearCapacity - 2.0 * std::fabs(state.twistMoment) : shearCapacity;
+  margins.bendingSq = kBending ? 16.0 * dot(state.bendingMoment, state.bendingMoment) : 0.0;
+  margins.shearSq = dot(state.shearForce, state.shearForce) * (radius * radius);
+
+  loads.forceOnA = -(normal * state.normalForce + state.shearForce);
+  // The shear force acts at the contact point; its lever arms are armA·n and −armB·n.
+  const Vec3 shearLever = cross(normal, state.shearForce);
+  const Vec3 moment = normal * state.twistMoment + state.bendingMoment;
+  loads.torqueOnA = -(shearLever * armA) - moment;
+  loads.torqueOnB = moment - shearLever * armB;
+}
+
+// True if the margins of a step hold (finite, both criteria met); branch-free, so that BondBatch
+// tests its lanes in SIMD registers. Equal to bondHolds' outcome.
+SOILBOND_HOT_INLINE bool marginsHold(const BondStepMargins& m) {
+  const bool finite = std::fabs(m.normalMargin) + std::fabs(m.shearMargin) + m.bendingSq + m.shearSq <= 1.7976931348623157e308;
+  const bool normalHolds = (m.normalMargin > 0.0) & (m.bendingSq < m.normalMargin * m.normalMargin);
+  const bool shearHolds = (m.shearMargin > 0.0) & (m.shearSq < m.shearMargin * m.shearMargin);
+  return finite & normalHolds & shearHolds;
+}
+
+}  // namespace detail
+
+// The break test of a step (stepIntactBond's margins): true if the bond holds. Otherwise the loads
+// are zeroed and either nonFinite is set (nothing is applied) or the bond is broken, with its peak
+// stresses and mode in the loads. Either side ≤ 0 fails at once, else the squares compare.
+SOILBOND_HOT_INLINE bool bondHolds(BondState& state, const BondStrengths& strength, const BondGeometry& geometry,
+                                   double strengthFactor, const detail::BondStepMargins& m, BondLoads& loads) {
+  if (detail::marginsHold(m)) return true;
+  // NaN fails every comparison and an infinity reaches the sum: one test finds both.
+  if (!(std::fabs(m.normalMargin) + std::fabs(m.shearMargin) + m.bendingSq + m.shearSq <= 1.7976931348623157e308)) {
+    loads = BondLoads();
+    loads.nonFinite = true;
+    return false;
+  }
+  const bool normalFails = m.normalMargin <= 0.0 || m.bendingSq >= m.normalMargin * m.normalMargin;
+  const bool shearFails = m.shearMargin <= 0.0 || m.shearSq >= m.shearMargin * m.shearMargin;
+  loads = BondLoads();
+  const double compression = std::max(0.0, state.normalForce);
+  const double cohesion = strength.bondShearStrength * strengthFactor;
+  const double shearStrength = cohesion + compression / geometry.bondArea * strength.bondShearFriction;
+  detail::breakWithStresses(state, geometry, normalFails, shearFails, strength.bondNormalStrength * strengthFactor,
+                            shearStrength, loads);
+  return false;
+}
+
 // Advances an intact bond by one time step dt (s) and returns its loads; a bond that is not intact
 // is left alone and gives zero loads. kBending/kTwisting fix at compile time whether moments of
 // that kind are transmitted, so "off" costs nothing. The peak stresses are returned only when the
@@ -406,80 +521,203 @@ SOILBOND_HOT_INLINE BondLoads advanceBond(BondState& state, const BondParameters
                              const ParticleKinematics& a, const ParticleKinematics& b, double strengthFactor = 1.0) {
   BondLoads loads = BondLoads();
   if (state.status != BondStatus::Intact) return loads;
-
-  const Vec3 centreLine = loadVec3(b.position) - loadVec3(a.position);
-  const double distance = norm(centreLine);
-  const Vec3 normal = centreLine * (1.0 / distance);
-  // Lever arms of the contact point: armA = (d + r_A − r_B)/2 from A, armB = d − armA from B.
-  const double halfRadiusDifference = 0.5 * (a.radius - b.radius);
-  const double halfDistance = 0.5 * distance;
-  const double armA = halfDistance + halfRadiusDifference;
-  const double armB = halfDistance - halfRadiusDifference;
-
-  // The velocities belong to the middle of the step, so the spin terms use the mid-step normal:
-  // then a rigidly moving pair has no contact-point motion to second order.
-  const Vec3 midNormal = (state.normal + normal) * 0.5;
-  const Vec3 omegaA = loadVec3(a.angularVelocity);
-  const Vec3 omegaB = loadVec3(b.angularVelocity);
-  const Vec3 spinSum = omegaA + omegaB;
-  const detail::BondPlaneTransport transport(state.normal, normal, 0.5 * dt * dot(spinSum, midNormal));
-
-  // Spin part of the contact-point velocity of B relative to A is −(armA·ω_A + armB·ω_B)×n; it is
-  // written in sums and differences of the two balls so that swapping A and B negates it bit for
-  // bit, even where the compiler fuses multiply-adds.
-  const Vec3 spinVelocity =
-      cross(spinSum, midNormal) * halfDistance + cross(omegaA - omegaB, midNormal) * halfRadiusDifference;
-  const Vec3 contactVelocity = (loadVec3(b.velocity) - loadVec3(a.velocity)) - spinVelocity;
-  const Vec3 shearVelocity = contactVelocity - normal * dot(contactVelocity, normal);
-  const double shearSpring = params.bondShearStiffness * geometry.bondArea;
-  state.shearForce = transport.apply(state.shearForce) - shearVelocity * (shearSpring * dt);
-
-  const Vec3 relativeRotation = (omegaB - omegaA) * dt;
-  const double twistAngle = dot(relativeRotation, normal);
-  if (kTwisting) state.twistMoment -= params.bondShearStiffness * geometry.bondPolarMoment * twistAngle;
-  if (kBending) {
-    const Vec3 bendingAngle = relativeRotation - normal * twistAngle;
-    state.bendingMoment = transport.apply(state.bendingMoment) -
-                          bendingAngle * (params.bondNormalStiffness * geometry.bondMomentOfInertia);
-  }
-
-  state.normal = normal;
-  state.normalForce = -params.bondNormalStiffness * geometry.bondArea * (distance - state.referenceDistance);
-
-  // σ_max ≥ σ̄_c and τ_max ≥ τ̄_c, each multiplied by ĀR̄ > 0 (ĀR̄/Ī = 4/R̄, ĀR̄/J̄ = 2/R̄):
-  //   4|M̄_s| ≥ (σ̄_c·Ā + F̄_n)·R̄            and   |F̄_s|·R̄ ≥ τ̄_c·ĀR̄ − 2|M̄_n|,
-  // with τ̄_c·ĀR̄ = c̄·ĀR̄ + max(0, F̄_n)·R̄·tan φ̄; a side that is ≤ 0 fails at once, else squares compare.
-  const BondStrengths& strength = params.strength;
-  const double normalStrength = strength.bondNormalStrength * strengthFactor;
-  const double cohesion = strength.bondShearStrength * strengthFactor;
-  const double radius = geometry.bondRadius;
-  const double areaRadius = geometry.bondArea * radius;
-  const double normalMargin = (normalStrength * geometry.bondArea + state.normalForce) * radius;
-  const double compression = std::max(0.0, state.normalForce);
-  const double shearCapacity = cohesion * areaRadius + compression * radius * strength.bondShearFriction;
-  const double shearMargin = kTwisting ? shearCapacity - 2.0 * std::fabs(state.twistMoment) : shearCapacity;
-  const double bendingSq = kBending ? 16.0 * dot(state.bendingMoment, state.bendingMoment) : 0.0;
-  const double shearSq = dot(state.shearForce, state.shearForce) * (radius * radius);
-  // NaN fails every comparison and an infinity reaches the sum: one test finds both.
-  if (!(std::fabs(normalMargin) + std::fabs(shearMargin) + bendingSq + shearSq <= 1.7976931348623157e308)) {
-    loads.nonFinite = true;
-    return loads;
-  }
-  const bool normalFails = normalMargin <= 0.0 || bendingSq >= normalMargin * normalMargin;
-  const bool shearFails = shearMargin <= 0.0 || shearSq >= shearMargin * shearMargin;
-  if (normalFails || shearFails) {
-    const double shearStrength = cohesion + compression / geometry.bondArea * strength.bondShearFriction;
-    detail::breakWithStresses(state, geometry, normalFails, shearFails, normalStrength, shearStrength, loads);
-    return loads;
-  }
-
-  loads.forceOnA = -(normal * state.normalForce + state.shearForce);
-  // The shear force acts at the contact point; its lever arms are armA·n and −armB·n.
-  const Vec3 shearLever = cross(normal, state.shearForce);
-  const Vec3 moment = normal * state.twistMoment + state.bendingMoment;
-  loads.torqueOnA = -(shearLever * armA) - moment;
-  loads.torqueOnB = moment - shearLever * armB;
+  detail::BondStepMargins margins;
+  detail::stepIntactBond<kBending, kTwisting>(state, params, geometry, dt, loadVec3(a.position), loadVec3(b.position),
+                                              loadVec3(a.velocity), loadVec3(b.velocity), loadVec3(a.angularVelocity),
+                                              loadVec3(b.angularVelocity), a.radius, b.radius, strengthFactor, loads,
+                                              margins);
+  bondHolds(state, params.strength, geometry, strengthFactor, margins, loads);
   return loads;
+}
+
+// Up to kCapacity intact bonds at once, in structure-of-arrays form. The host fills lanes
+// 0..count−1 (setLane) and calls advanceBondBatch; then a lane that holds() gives its state
+// (storeIntactState) and loads, and any other lane its state(), loads() and margins() for
+// bondHolds, which breaks the bond or reports a non-finite input. The lanes run stepIntactBond side
+// by side in SIMD registers: the same operations as advanceBond, so the same bits.
+class BondBatch {
+ public:
+  enum : int { kCapacity = 32 };
+
+  void setLane(int lane, const ParticleKinematics& a, const ParticleKinematics& b, const BondParameters& params,
+               const BondState& state, double strengthFactor) {
+    setVec3(kPositionA, lane, a.position);
+    setVec3(kPositionB, lane, b.position);
+    setVec3(kVelocityA, lane, a.velocity);
+    setVec3(kVelocityB, lane, b.velocity);
+    setVec3(kOmegaA, lane, a.angularVelocity);
+    setVec3(kOmegaB, lane, b.angularVelocity);
+    field[kRadiusA][lane] = a.radius;
+    field[kRadiusB][lane] = b.radius;
+    field[kRadiusMultiplier][lane] = params.bondRadiusMultiplier;
+    field[kNormalStiffness][lane] = params.bondNormalStiffness;
+    field[kShearStiffness][lane] = params.bondShearStiffness;
+    field[kNormalStrength][lane] = params.strength.bondNormalStrength;
+    field[kShearStrength][lane] = params.strength.bondShearStrength;
+    field[kShearFriction][lane] = params.strength.bondShearFriction;
+    field[kStrengthFactor][lane] = strengthFactor;
+    field[kReferenceDistance][lane] = state.referenceDistance;
+    storeVec3(state.normal, kNormal, lane);
+    field[kNormalForce][lane] = state.normalForce;
+    storeVec3(state.shearForce, kShearForce, lane);
+    field[kTwistMoment][lane] = state.twistMoment;
+    storeVec3(state.bendingMoment, kBendingMoment, lane);
+  }
+
+  template <bool kBending, bool kTwisting>
+  SOILBOND_HOT_INLINE void advance(int count, double dt) {
+    for (int lane = 0; lane < count; lane++) {
+      BondParameters params;
+      params.bondRadiusMultiplier = field[kRadiusMultiplier][lane];
+      params.bondNormalStiffness = field[kNormalStiffness][lane];
+      params.bondShearStiffness = field[kShearStiffness][lane];
+      params.strength.bondNormalStrength = field[kNormalStrength][lane];
+      params.strength.bondShearStrength = field[kShearStrength][lane];
+      params.strength.bondShearFriction = field[kShearFriction][lane];
+      const double radiusA = field[kRadiusA][lane], radiusB = field[kRadiusB][lane];
+      const BondGeometry geometry = makeBondGeometry(params.bondRadiusMultiplier, radiusA, radiusB);
+      BondState s = state(lane);
+      BondLoads loads;
+      detail::BondStepMargins m;
+      detail::stepIntactBond<kBending, kTwisting>(s, params, geometry, dt, vec3(kPositionA, lane), vec3(kPositionB, lane),
+                                                  vec3(kVelocityA, lane), vec3(kVelocityB, lane), vec3(kOmegaA, lane),
+                                                  vec3(kOmegaB, lane), radiusA, radiusB,
+                                                  field[kStrengthFactor][lane], loads, m);
+      storeVec3(s.normal, kNormal, lane);
+      field[kNormalForce][lane] = s.normalForce;
+      storeVec3(s.shearForce, kShearForce, lane);
+      field[kTwistMoment][lane] = s.twistMoment;
+      storeVec3(s.bendingMoment, kBendingMoment, lane);
+      storeVec3(loads.forceOnA, kForceOnA, lane);
+      storeVec3(loads.torqueOnA, kTorqueOnA, lane);
+      storeVec3(loads.torqueOnB, kTorqueOnB, lane);
+      field[kNormalMargin][lane] = m.normalMargin;
+      field[kShearMargin][lane] = m.shearMargin;
+      field[kBendingSq][lane] = m.bendingSq;
+      field[kShearSq][lane] = m.shearSq;
+      field[kHolds][lane] = detail::marginsHold(m) ? 1.0 : 0.0;
+      const Vec3 centreLine = vec3(kPositionB, lane) - vec3(kPositionA, lane);
+      field[kDistanceSq][lane] = dot(centreLine, centreLine);
+    }
+  }
+
+  // The lane's bond holds after advance (else bondHolds gives the break or the non-finite input).
+  bool holds(int lane) const { return field[kHolds][lane] != 0.0; }
+  // Square of the lane's centre distance after advance (m²).
+  double distanceSq(int lane) const { return field[kDistanceSq][lane]; }
+
+  // Writes the lane's advanced state into a host history (BondState::toHistory's layout) of a bond
+  // that holds.
+  void storeIntactState(int lane, double* history) const {
+    history[kHistoryStatus] = static_cast<double>(static_cast<int>(BondStatus::Intact));
+    for (int k = 0; k < kHistoryEnd - kHistoryReferenceDistance; k++)
+      history[kHistoryReferenceDistance + k] = field[kReferenceDistance + k][lane];
+  }
+
+  // The loads of a lane whose bond holds.
+  const double& forceOnA(int lane, int d) const { return field[kForceOnA + d][lane]; }
+  const double& torqueOnA(int lane, int d) const { return field[kTorqueOnA + d][lane]; }
+  const double& torqueOnB(int lane, int d) const { return field[kTorqueOnB + d][lane]; }
+
+  // The lane's state: as set, or advanced after advance (an intact bond until bondHolds says not).
+  BondState state(int lane) const {
+    BondState s;
+    s.status = BondStatus::Intact;
+    s.referenceDistance = field[kReferenceDistance][lane];
+    s.normal = vec3(kNormal, lane);
+    s.normalForce = field[kNormalForce][lane];
+    s.shearForce = vec3(kShearForce, lane);
+    s.twistMoment = field[kTwistMoment][lane];
+    s.bendingMoment = vec3(kBendingMoment, lane);
+    return s;
+  }
+
+  BondLoads loads(int lane) const {
+    BondLoads l = BondLoads();
+    l.forceOnA = vec3(kForceOnA, lane);
+    l.torqueOnA = vec3(kTorqueOnA, lane);
+    l.torqueOnB = vec3(kTorqueOnB, lane);
+    return l;
+  }
+
+  detail::BondStepMargins margins(int lane) const {
+    const detail::BondStepMargins m = {field[kNormalMargin][lane], field[kShearMargin][lane], field[kBendingSq][lane],
+                                       field[kShearSq][lane]};
+    return m;
+  }
+
+ private:
+  enum Field {
+    kPositionA = 0, kPositionB = 3, kVelocityA = 6, kVelocityB = 9, kOmegaA = 12, kOmegaB = 15,
+    kRadiusA = 18, kRadiusB, kRadiusMultiplier, kNormalStiffness, kShearStiffness, kNormalStrength,
+    kShearStrength, kShearFriction, kStrengthFactor,
+    kReferenceDistance, kNormal, kNormalForce = kNormal + 3, kShearForce, kTwistMoment = kShearForce + 3,
+    kBendingMoment, kForceOnA = kBendingMoment + 3, kTorqueOnA = kForceOnA + 3, kTorqueOnB = kTorqueOnA + 3,
+    kNormalMargin = kTorqueOnB + 3, kShearMargin, kBendingSq, kShearSq, kHolds, kDistanceSq, kFieldCount
+  };
+  // The state fields follow the history's order, so storeIntactState copies them in one run.
+  static_assert(kNormal - kReferenceDistance == kHistoryNormal - kHistoryReferenceDistance &&
+                    kNormalForce - kReferenceDistance == kHistoryNormalForce - kHistoryReferenceDistance &&
+                    kShearForce - kReferenceDistance == kHistoryShearForce - kHistoryReferenceDistance &&
+                    kTwistMoment - kReferenceDistance == kHistoryTwistMoment - kHistoryReferenceDistance &&
+                    kBendingMoment - kReferenceDistance == kHistoryBendingMoment - kHistoryReferenceDistance,
+                "BondBatch's state fields in the history's order");
+
+  Vec3 vec3(int first, int lane) const {
+    const Vec3 v = {field[first][lane], field[first + 1][lane], field[first + 2][lane]};
+    return v;
+  }
+  void setVec3(int first, int lane, const double* p) {
+    for (int d = 0; d < 3; d++) field[first + d][lane] = p[d];
+  }
+  void storeVec3(const Vec3& v, int first, int lane) {
+    field[first][lane] = v.x;
+    field[first + 1][lane] = v.y;
+    field[first + 2][lane] = v.z;
+  }
+
+  double field[kFieldCount][kCapacity];
+};
+
+// Advances a batch with the widest SIMD instructions the processor has. The variants differ only in
+// how many lanes one instruction takes: compiled without fused multiply-adds (the build passes
+// -ffp-contract=off, since AVX-512 has them), every variant gives the bits of advanceBond, so MPI
+// ranks on different processors agree.
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+namespace detail {
+
+template <bool kBending, bool kTwisting>
+__attribute__((target("avx512f"))) void advanceBatchAvx512(BondBatch& batch, int count, double dt) {
+  batch.advance<kBending, kTwisting>(count, dt);
+}
+
+template <bool kBending, bool kTwisting>
+__attribute__((target("avx2"))) void advanceBatchAvx2(BondBatch& batch, int count, double dt) {
+  batch.advance<kBending, kTwisting>(count, dt);
+}
+
+enum class SimdWidth { Sse2, Avx2, Avx512 };
+
+inline SimdWidth processorSimdWidth() {
+  static const SimdWidth width = __builtin_cpu_supports("avx512f") ? SimdWidth::Avx512
+                                 : __builtin_cpu_supports("avx2")  ? SimdWidth::Avx2
+                                                                    : SimdWidth::Sse2;
+  return width;
+}
+
+}  // namespace detail
+#endif
+
+template <bool kBending, bool kTwisting>
+inline void advanceBondBatch(BondBatch& batch, int count, double dt) {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  switch (detail::processorSimdWidth()) {
+    case detail::SimdWidth::Avx512: detail::advanceBatchAvx512<kBending, kTwisting>(batch, count, dt); return;
+    case detail::SimdWidth::Avx2: detail::advanceBatchAvx2<kBending, kTwisting>(batch, count, dt); return;
+    case detail::SimdWidth::Sse2: break;
+  }
+#endif
+  batch.advance<kBending, kTwisting>(count, dt);
 }
 
 // Same, with bending and twisting taken from params at run time (hoist this choice where it matters),

@@ -45,6 +45,7 @@ soil_unit_test(test_break_modes soil_bond_kernel)
 soil_unit_test(test_bond_transport soil_bond_kernel)
 soil_unit_test(test_strength_rules_timestep soil_bond_kernel)
 soil_unit_test(test_strength_scatter soil_bond_kernel)
+soil_unit_test(test_bond_batch soil_bond_kernel)
 soil_unit_test(test_uee soil_uee)
 soil_unit_test(test_blade_geometry soil_blade_geometry)
 

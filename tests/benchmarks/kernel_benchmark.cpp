@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
-// CPU time of the parallel-bond kernel alone (advanceBond, moments on), without LIGGGHTS: 50 000
-// intact bonds between vibrating pairs, advanced 200 steps in a tight loop as the adapter's endPass
-// does. Prints ns per bond and step (process CPU time, so another job on the machine disturbs it
-// less than wall time). With `scatter`, each bond has its own strength factor (normal, cov 0.3),
-// read from memory as the adapter reads it from the contact history; without, the constant 1.
+// CPU time of the parallel-bond kernel alone, without LIGGGHTS: 50 000 intact bonds between
+// vibrating pairs, advanced 200 steps, moments on. Two paths, each a round in turn: one bond at a
+// time (advanceBond), and in batches as the adapter's endPass runs them (BondBatch: gather into
+// the batch, advance in SIMD lanes, store the state back). Prints ns per bond and step for each
+// (process CPU time, so another job on the machine disturbs it less than wall time); the line
+// "fastest:" is the batch path. With `scatter`, each bond has its own strength factor (normal,
+// cov 0.3), read from memory as the adapter reads it from the contact history; without, the
+// constant 1.
 // Usage: soil-kernel-benchmark [rounds] [scatter]
 #include <cmath>
 #include <cstdio>
@@ -54,12 +57,12 @@ Pairs makePairs() {
   return pairs;
 }
 
-// One round: every bond advanced kSteps times; returns the CPU time (s).
+// One round: every bond advanced kSteps times, one at a time; returns the CPU time (s).
 // Inlined into main, whose local parameters the stores into the pairs' arrays cannot alias (as
 // they cannot alias the adapter's loop invariants).
 template <bool kScatter>
-SOILBOND_HOT_INLINE double advanceAll(Pairs& pairs, const soilbond::BondParameters& params,
-                                      const soilbond::BondGeometry& geometry, double& checksum) {
+SOILBOND_HOT_INLINE double advanceOneByOne(Pairs& pairs, const soilbond::BondParameters& params,
+                                           const soilbond::BondGeometry& geometry, double& checksum) {
   double sum = 0.0;
   const std::clock_t start = std::clock();
   for (int step = 0; step < kSteps; step++)
@@ -70,6 +73,35 @@ SOILBOND_HOT_INLINE double advanceAll(Pairs& pairs, const soilbond::BondParamete
           soilbond::advanceBond<true, true>(pairs.states[k], params, geometry, kTimeStep, kinematics(pairs, k, 0),
                                             kinematics(pairs, k, 1), strengthFactor);
       sum += loads.forceOnA.x + loads.torqueOnB.y;
+    }
+  const double seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
+  checksum += sum;
+  return seconds;
+}
+
+// The same in batches, the state kept in history arrays as the adapter keeps it (nothing breaks).
+template <bool kScatter>
+SOILBOND_HOT_INLINE double advanceInBatches(Pairs& pairs, std::vector<double>& histories,
+                                            const soilbond::BondParameters& params, soilbond::BondBatch& batch,
+                                            double& checksum) {
+  const int size = soilbond::BondState::kHistorySize;
+  double sum = 0.0;
+  const std::clock_t start = std::clock();
+  for (int step = 0; step < kSteps; step++)
+    for (int first = 0; first < kBonds; first += soilbond::BondBatch::kCapacity) {
+      const int count = kBonds - first < soilbond::BondBatch::kCapacity ? kBonds - first
+                                                                        : int(soilbond::BondBatch::kCapacity);
+      for (int lane = 0; lane < count; lane++) {
+        const int k = first + lane;
+        for (int d = 0; d < 6; d++) pairs.position[6 * k + d] += pairs.velocity[6 * k + d] * kTimeStep;
+        batch.setLane(lane, kinematics(pairs, k, 0), kinematics(pairs, k, 1), params,
+                      soilbond::BondState::fromHistory(&histories[size * k]), kScatter ? pairs.strengthFactors[k] : 1.0);
+      }
+      soilbond::advanceBondBatch<true, true>(batch, count, kTimeStep);
+      for (int lane = 0; lane < count; lane++) {
+        batch.storeIntactState(lane, &histories[size * (first + lane)]);
+        sum += batch.forceOnA(lane, 0) + batch.torqueOnB(lane, 1);
+      }
     }
   const double seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
   checksum += sum;
@@ -92,14 +124,29 @@ int main(int argc, char** argv) {
   params.strength.bondNormalStrength = 1e9;  // Pa: nothing breaks
   params.strength.bondShearStrength = 1e9;
   const soilbond::BondGeometry geometry = soilbond::makeBondGeometry(1.0, kRadius, kRadius);
-  Pairs pairs = makePairs();
-  double best = 1e300, checksum = 0.0;
+  Pairs pairs = makePairs(), batched = makePairs();
+  std::vector<double> histories(soilbond::BondState::kHistorySize * kBonds);
+  for (int k = 0; k < kBonds; k++) batched.states[k].toHistory(&histories[soilbond::BondState::kHistorySize * k]);
+  static soilbond::BondBatch batch;
+  double bestOne = 1e300, bestBatch = 1e300, checksumOne = 0.0, checksumBatch = 0.0;
   for (int round = 0; round < rounds; round++) {
-    const double seconds = scatter ? advanceAll<true>(pairs, params, geometry, checksum)
-                                   : advanceAll<false>(pairs, params, geometry, checksum);
-    best = seconds < best ? seconds : best;
-    std::printf("round %d: %.1f ns per bond and step\n", round + 1, seconds / kBonds / kSteps * 1e9);
+    const double one = scatter ? advanceOneByOne<true>(pairs, params, geometry, checksumOne)
+                               : advanceOneByOne<false>(pairs, params, geometry, checksumOne);
+    const double batches = scatter ? advanceInBatches<true>(batched, histories, params, batch, checksumBatch)
+                                   : advanceInBatches<false>(batched, histories, params, batch, checksumBatch);
+    bestOne = one < bestOne ? one : bestOne;
+    bestBatch = batches < bestBatch ? batches : bestBatch;
+    std::printf("round %d: %.1f ns per bond and step one by one, %.1f in batches\n", round + 1,
+                one / kBonds / kSteps * 1e9, batches / kBonds / kSteps * 1e9);
   }
-  std::printf("fastest: %.1f ns per bond and step (checksum %.6g)\n", best / kBonds / kSteps * 1e9, checksum);
+  // The two paths give the same bits, so the same checksums.
+  if (checksumOne != checksumBatch) {
+    std::fprintf(stderr, "soil-kernel-benchmark: the batch path differs from advanceBond (%.17g, %.17g)\n",
+                 checksumOne, checksumBatch);
+    return 1;
+  }
+  std::printf("one by one: %.1f ns per bond and step\n", bestOne / kBonds / kSteps * 1e9);
+  std::printf("fastest: %.1f ns per bond and step (in batches, the adapter's path; checksum %.6g)\n",
+              bestBatch / kBonds / kSteps * 1e9, checksumBatch);
   return 0;
 }

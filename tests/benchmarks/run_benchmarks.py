@@ -83,11 +83,12 @@ def run_cut(args, ranks, workdir, variables=()):
             "rate": loops["particle_steps_per_s_per_rank"]}
 
 
-def run_kernel(args, workdir):
-    """The bond kernel alone (soil-kernel-benchmark): ns per bond and step, fastest of 3."""
+def run_kernel(args, workdir, path):
+    """The bond kernel alone (soil-kernel-benchmark): ns per bond and step, fastest of 3, of the
+    batch path ("fastest") or of one bond at a time ("one by one")."""
     proc = subprocess.run([args.kernel_benchmark, "3"], cwd=workdir, stdout=subprocess.PIPE,
                           stderr=subprocess.STDOUT, encoding="utf-8")
-    match = re.search(r"^fastest: (\S+) ns per bond and step", proc.stdout, re.M)
+    match = re.search(r"^%s: (\S+) ns per bond and step" % path, proc.stdout, re.M)
     if proc.returncode != 0 or not match:
         sys.exit("run_benchmarks.py: %s failed:\n%s" % (args.kernel_benchmark, proc.stdout))
     nanoseconds = float(match.group(1))
@@ -99,7 +100,10 @@ def configurations(args):
     """(scene, label, runner) for every configuration asked for."""
     chosen = []
     if "kernel" in args.only:
-        chosen.append(("kernel", "bond kernel alone", lambda workdir: run_kernel(args, workdir)))
+        chosen.append(("kernel", "bond kernel alone, in batches (the adapter's path)",
+                       lambda workdir: run_kernel(args, workdir, "fastest")))
+        chosen.append(("kernel", "bond kernel alone, one bond at a time",
+                       lambda workdir: run_kernel(args, workdir, "one by one")))
     for scene in ("block", "bed"):
         if scene in args.only:
             for label, entry, cohesion, bonded in DECK_CONFIGURATIONS:
