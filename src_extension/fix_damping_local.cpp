@@ -59,12 +59,13 @@ void FixDampingLocal::pre_final_integrate()
 }
 
 namespace {
-// F_d = -alpha |F| sign(v): opposes motion, never reverses the force.
+// F_d = -alpha |F| sign(v): opposes motion, never reverses the force; 0 at rest (and for a NaN
+// rate). A select, not branches: the signs of the velocities are random, and mispredicted
+// branches cost more than the arithmetic.
 inline double localDamping(double alpha, double load, double rate)
 {
-  if (rate > 0.0) return -alpha * std::fabs(load);
-  if (rate < 0.0) return alpha * std::fabs(load);
-  return 0.0;
+  const bool moving = (rate > 0.0) | (rate < 0.0);
+  return moving ? std::copysign(alpha * std::fabs(load), -rate) : 0.0;
 }
 }
 
