@@ -4,7 +4,6 @@
 #include <mpi.h>
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <limits>
 
@@ -16,6 +15,7 @@
 #include "group.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "soil_arguments.h"
 #include "tri_mesh.h"
 #include "update.h"
 
@@ -43,9 +43,7 @@ FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
     if (strcmp(arg[iarg], "mesh") == 0) {
       meshId = arg[iarg + 1];
     } else if (strcmp(arg[iarg], "distance") == 0) {
-      char *end = NULL;
-      activationDistance = strtod(arg[iarg + 1], &end);
-      if (end == arg[iarg + 1] || *end != '\0' || !(activationDistance > 0.0)) {
+      if (!soilargs::readNumber(arg[iarg + 1], activationDistance) || !(activationDistance > 0.0)) {
         snprintf(message, sizeof(message),
                  "Illegal fix active_zone/mesh command: distance = %s is outside its valid range "
                  "(a length L > 0 in m, from the particle centre to the tool's bounding box)",

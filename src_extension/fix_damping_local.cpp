@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 #include "fix_damping_local.h"
 
-#include <cstdlib>
 #include <cmath>
 
 #include "atom.h"
 #include "error.h"
 #include "force.h"
+#include "soil_arguments.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -17,9 +17,7 @@ FixDampingLocal::FixDampingLocal(LAMMPS *lmp, int narg, char **arg)
   if (narg != 4)
     error->all(FLERR, "Illegal fix damping/local command: expected "
                       "'fix ID group-ID damping/local alpha' with 0 <= alpha < 1");
-  char *end = NULL;
-  dampingCoefficient = strtod(arg[3], &end);
-  if (end == arg[3] || *end != '\0')
+  if (!soilargs::readNumber(arg[3], dampingCoefficient))
     error->all(FLERR, "Illegal fix damping/local command: alpha must be a number in [0, 1)");
   if (!(dampingCoefficient >= 0.0 && dampingCoefficient < 1.0))
     error->all(FLERR, "Illegal fix damping/local command: alpha must be in [0, 1)");

@@ -4,7 +4,6 @@
 #include <mpi.h>
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -14,6 +13,7 @@
 #include "force.h"
 #include "memory.h"
 #include "pair_gran.h"
+#include "soil_arguments.h"
 #include "update.h"
 
 using namespace LAMMPS_NS;
@@ -31,9 +31,8 @@ const int kCountsBeforeVersion = 7;
 
 double parseNumber(Error *error, const char *keyword, const char *text)
 {
-  char *end = NULL;
-  const double value = strtod(text, &end);
-  if (end == text || *end != '\0') {
+  double value = 0.0;
+  if (!soilargs::readNumber(text, value)) {
     char message[256];
     snprintf(message, sizeof(message),
              "Illegal fix parallel_bond/create command: '%s' needs a number, got '%s'", keyword,

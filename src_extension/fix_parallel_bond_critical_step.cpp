@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 
 #include "atom.h"
@@ -13,6 +12,7 @@
 #include "math_const.h"
 #include "modify.h"
 #include "parallel_bond_kernel.h"
+#include "soil_arguments.h"
 
 using namespace LAMMPS_NS;
 
@@ -23,9 +23,8 @@ const char *const kUsage =
 // A positive finite number, or an error naming the keyword and its range.
 double positiveValue(Error *error, const char *keyword, const char *text)
 {
-  char *end = NULL;
-  const double value = strtod(text, &end);
-  if (end == text || *end != '\0' || !(value > 0.0) || !std::isfinite(value)) {
+  double value = 0.0;
+  if (!soilargs::readNumber(text, value) || !(value > 0.0)) {
     char message[256];
     snprintf(message, sizeof(message),
              "fix parallel_bond/critical_step: %s must be a number > 0, got '%s' (%s)", keyword,
@@ -53,13 +52,14 @@ FixParallelBondCriticalStep::FixParallelBondCriticalStep(LAMMPS *lmp, int narg, 
     } else if (strcmp(arg[iarg], "density") == 0) {
       density = positiveValue(error, "density (kg/m^3)", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "type") == 0) {
-      type = atoi(arg[iarg + 1]);
-      if (type < 1 || type > atom->ntypes) {
+      long value = 0;
+      if (!soilargs::readInteger(arg[iarg + 1], 1, atom->ntypes, value)) {
         snprintf(message, sizeof(message),
                  "fix parallel_bond/critical_step: type must be an atom type in 1..%d, got '%s'",
                  atom->ntypes, arg[iarg + 1]);
         error->all(FLERR, message);
       }
+      type = static_cast<int>(value);
     } else {
       snprintf(message, sizeof(message), "fix parallel_bond/critical_step: unknown keyword '%s' (%s)",
                arg[iarg], kUsage);

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 
 #include "atom.h"
@@ -15,6 +14,7 @@
 #include "neigh_list.h"
 #include "pair_gran_proxy.h"
 #include "parallel_bond_kernel.h"
+#include "soil_arguments.h"
 #include "update.h"
 
 using namespace LAMMPS_NS;
@@ -59,9 +59,8 @@ FixParallelBondVtk::FixParallelBondVtk(LAMMPS *lmp, int narg, char **arg)
     snprintf(message, sizeof(message), "Illegal fix parallel_bond/vtk command: usage: %s", kUsage);
     error->all(FLERR, message);
   }
-  char *end = NULL;
-  const long interval = strtol(arg[3], &end, 10);
-  if (end == arg[3] || *end != '\0' || interval < 1 || interval > 2147483647L) {
+  long interval = 0;
+  if (!soilargs::readInteger(arg[3], 1, 2147483647L, interval)) {
     char message[256];
     snprintf(message, sizeof(message),
              "Illegal fix parallel_bond/vtk command: N must be an integer >= 1 (steps between "

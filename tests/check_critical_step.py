@@ -15,6 +15,7 @@ BAD_INPUTS = [
     ("radius 0.004 density -1", "density (kg/m^3) must be a number > 0, got '-1'"),
     ("radius 0.004", "radius and density are required"),
     ("radius 0.004 density 2650 type 2", "type must be an atom type in 1..1, got '2'"),
+    ("radius 0.004 density 2650 type 1.5", "type must be an atom type in 1..1, got '1.5'"),
     ("radius 0.004 density 2650 size 3", "unknown keyword 'size'"),
     ("radius", "keyword 'radius' without value"),
 ]

@@ -6,7 +6,8 @@ import decktest
 BAD_INPUTS = {
     "1.0": "alpha must be in [0, 1)",
     "-0.1": "alpha must be in [0, 1)",
-    "nan": "alpha must be in [0, 1)",
+    "nan": "alpha must be a number in [0, 1)",
+    "inf": "alpha must be a number in [0, 1)",
     "0.3x": "alpha must be a number in [0, 1)",
     "0.3 extra": "expected 'fix ID group-ID damping/local alpha'",
 }
