@@ -468,10 +468,15 @@ SOILBOND_HOT_INLINE void stepIntactBond(BondState& state, const BondParameters& 
   loads.torqueOnB = moment - shearLever * armB;
 }
 
+// NaN fails every comparison and an infinity reaches the sum: one test finds both.
+SOILBOND_HOT_INLINE bool marginsFinite(const BondStepMargins& m) {
+  return std::fabs(m.normalMargin) + std::fabs(m.shearMargin) + m.bendingSq + m.shearSq <= 1.7976931348623157e308;
+}
+
 // True if the margins of a step hold (finite, both criteria met); branch-free, so that BondBatch
 // tests its lanes in SIMD registers. Equal to bondHolds' outcome.
 SOILBOND_HOT_INLINE bool marginsHold(const BondStepMargins& m) {
-  const bool finite = std::fabs(m.normalMargin) + std::fabs(m.shearMargin) + m.bendingSq + m.shearSq <= 1.7976931348623157e308;
+  const bool finite = marginsFinite(m);
   const bool normalHolds = (m.normalMargin > 0.0) & (m.bendingSq < m.normalMargin * m.normalMargin);
   const bool shearHolds = (m.shearMargin > 0.0) & (m.shearSq < m.shearMargin * m.shearMargin);
   return finite & normalHolds & shearHolds;
@@ -485,8 +490,7 @@ SOILBOND_HOT_INLINE bool marginsHold(const BondStepMargins& m) {
 SOILBOND_HOT_INLINE bool bondHolds(BondState& state, const BondStrengths& strength, const BondGeometry& geometry,
                                    double strengthFactor, const detail::BondStepMargins& m, BondLoads& loads) {
   if (detail::marginsHold(m)) return true;
-  // NaN fails every comparison and an infinity reaches the sum: one test finds both.
-  if (!(std::fabs(m.normalMargin) + std::fabs(m.shearMargin) + m.bendingSq + m.shearSq <= 1.7976931348623157e308)) {
+  if (!detail::marginsFinite(m)) {
     loads = BondLoads();
     loads.nonFinite = true;
     return false;
