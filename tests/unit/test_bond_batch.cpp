@@ -6,11 +6,12 @@
 // meet a non-finite input, in full and partial batches.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <cstring>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bond_test_support.h"
