@@ -67,7 +67,7 @@ message(STATUS "ABI guard: class layouts of ${LIGGGHTS_LIBRARY} match")
 unset(SOIL_ABI_RUN CACHE)
 
 # --- the bond physics kernel: plain C++ headers, no LIGGGHTS ----------------
-# The bond batch runs in SIMD lanes (parallel_bond_kernel.h, BondBatch): square roots vectorise
+# The bond batch runs in SIMD lanes (parallel_bond_batch.h, BondBatch): square roots vectorise
 # only without errno, and no multiply-add may be fused, so that the AVX-512, AVX2 and SSE2 variants
 # and the one-bond path give the same bits. g++'s pairwise (SLP) vectoriser packs the kernel's
 # 3-vectors into shuffles that cost more than they save (soil-kernel-benchmark); bits unchanged.

@@ -26,7 +26,7 @@
 #include "modify.h"
 #include "neighbor.h"
 #include "pair_gran.h"
-#include "parallel_bond_kernel.h"
+#include "parallel_bond_batch.h"
 #include "update.h"
 
 namespace LIGGGHTS {
@@ -491,7 +491,6 @@ class ParallelBondCohesion : public CohesionModelBase {
     const soilbond::BondParameters *typePairs = &parameters[0];
     const int typeStride = ntypes + 1;
     const bool applying = applyForces, tallying = applyForces && pair->evflag;
-    soilbond::BondBatch &lanes = batch;
     const size_t total = pendingBonds.size();
     for (size_t first = 0; first < total; first += soilbond::BondBatch::kCapacity) {
       const int count = static_cast<int>(std::min<size_t>(soilbond::BondBatch::kCapacity, total - first));
@@ -502,46 +501,47 @@ class ParallelBondCohesion : public CohesionModelBase {
         const soilbond::ParticleKinematics kinematicsA = {x[a], v[a], omega[a], radius[a]};
         const soilbond::ParticleKinematics kinematicsB = {x[b], v[b], omega[b], radius[b]};
         // Without scatter the constant 1: the kernel's strength products fold away.
-        lanes.setLane(lane, kinematicsA, kinematicsB, typePairs[bond.itype * typeStride + bond.jtype],
+        batch.setLane(lane, kinematicsA, kinematicsB, typePairs[bond.itype * typeStride + bond.jtype],
                       soilbond::BondState::fromHistory(bond.history), kScatter ? bond.history[factorSlot] : 1.0);
       }
-      soilbond::advanceBondBatch<kBending, kTwisting>(lanes, count, dt);
+      soilbond::advanceBondBatch<kBending, kTwisting>(batch, count, dt);
       for (int lane = 0; lane < count; lane++) {
         const PendingBond &bond = bonds[lane];
         const int a = bond.a, b = bond.b;
         const double radiusSum = radius[a] + radius[b];
-        // After the kernel: a bond it broke in tension never meets the guard.
-        if (!lanes.holds(lane) || lanes.distanceSq(lane) > guardSq * radiusSum * radiusSum) {
-          finishBondInLane(lane, bond, kScatter ? bond.history[factorSlot] : 1.0);
+        const bool beyondReach = batch.distanceSq(lane) > guardSq * radiusSum * radiusSum;
+        if (!batch.holds(lane) || beyondReach) {
+          finishBondInLane(lane, bond, kScatter ? bond.history[factorSlot] : 1.0, beyondReach);
           continue;
         }
-        lanes.storeIntactState(lane, bond.history);
+        batch.storeIntactState(lane, bond.history);
         if (bondFix) bondFix->countIntactBond(a, b);
         if (!applying) continue;
         // newton off: each rank adds the pair's forces to its own atoms only.
         if (a < nlocal) {
           const double relax = pair->relax(a);
           for (int d = 0; d < 3; d++) {
-            f[a][d] += relax * lanes.forceOnA(lane, d);
-            torque[a][d] += relax * lanes.torqueOnA(lane, d);
+            f[a][d] += relax * batch.forceOnA(lane, d);
+            torque[a][d] += relax * batch.torqueOnA(lane, d);
           }
         }
         if (b < nlocal) {
           const double relax = pair->relax(b);
           for (int d = 0; d < 3; d++) {
-            f[b][d] -= relax * lanes.forceOnA(lane, d);
-            torque[b][d] += relax * lanes.torqueOnB(lane, d);
+            f[b][d] -= relax * batch.forceOnA(lane, d);
+            torque[b][d] += relax * batch.torqueOnB(lane, d);
           }
         }
         if (tallying)
-          pair->ev_tally_xyz(a, b, nlocal, 0, 0.0, 0.0, lanes.forceOnA(lane, 0), lanes.forceOnA(lane, 1),
-                             lanes.forceOnA(lane, 2), x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
+          pair->ev_tally_xyz(a, b, nlocal, 0, 0.0, 0.0, batch.forceOnA(lane, 0), batch.forceOnA(lane, 1),
+                             batch.forceOnA(lane, 2), x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
       }
     }
   }
 
-  // A lane whose bond did not simply hold: it broke, met the reach guard, or had non-finite input.
-  SOILBOND_COLD void finishBondInLane(int lane, const PendingBond &bond, double strengthFactor)
+  // A lane whose bond did not simply hold: it broke, met the reach guard (beyondReach), or had
+  // non-finite input. A bond the kernel broke in tension never meets the guard.
+  SOILBOND_COLD void finishBondInLane(int lane, const PendingBond &bond, double strengthFactor, bool beyondReach)
   {
     const int a = bond.a, b = bond.b;
     const soilbond::ParticleKinematics kinematicsA = kinematics(a), kinematicsB = kinematics(b);
@@ -552,9 +552,9 @@ class ParallelBondCohesion : public CohesionModelBase {
     soilbond::BondLoads loads = batch.loads(lane);
     const bool holds = soilbond::bondHolds(state, params.strength, geometry, strengthFactor, batch.margins(lane), loads);
     if (loads.nonFinite) failNonFinite(kinematicsA, kinematicsB, a, b);
-    const double radiusSum = kinematicsA.radius + kinematicsB.radius;
-    if (holds && batch.distanceSq(lane) > reachGuardSq * radiusSum * radiusSum)
-      breakOrStopAtReach(batch.distanceSq(lane), radiusSum, geometry, state, loads, a, b);
+    if (holds && beyondReach)
+      breakOrStopAtReach(batch.distanceSq(lane), kinematicsA.radius + kinematicsB.radius, geometry, state, loads,
+                         a, b);
     // Broken here, by the kernel or at the reach: the other outcomes stopped the run above.
     state.toHistory(bond.history);
     if (bond.contactFlags) *bond.contactFlags &= ~CONTACT_COHESION_MODEL;

@@ -8,6 +8,7 @@
 // cov 0.3), read from memory as the adapter reads it from the contact history; without, the
 // constant 1.
 // Usage: soil-kernel-benchmark [rounds] [scatter]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,7 +16,7 @@
 #include <ctime>
 #include <vector>
 
-#include "parallel_bond_kernel.h"
+#include "parallel_bond_batch.h"
 
 namespace {
 
@@ -89,8 +90,7 @@ SOILBOND_HOT_INLINE double advanceInBatches(Pairs& pairs, std::vector<double>& h
   const std::clock_t start = std::clock();
   for (int step = 0; step < kSteps; step++)
     for (int first = 0; first < kBonds; first += soilbond::BondBatch::kCapacity) {
-      const int count = kBonds - first < soilbond::BondBatch::kCapacity ? kBonds - first
-                                                                        : int(soilbond::BondBatch::kCapacity);
+      const int count = std::min(kBonds - first, static_cast<int>(soilbond::BondBatch::kCapacity));
       for (int lane = 0; lane < count; lane++) {
         const int k = first + lane;
         for (int d = 0; d < 6; d++) pairs.position[6 * k + d] += pairs.velocity[6 * k + d] * kTimeStep;

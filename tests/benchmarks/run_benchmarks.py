@@ -83,27 +83,38 @@ def run_cut(args, ranks, workdir, variables=()):
             "rate": loops["particle_steps_per_s_per_rank"]}
 
 
-def run_kernel(args, workdir, path):
-    """The bond kernel alone (soil-kernel-benchmark): ns per bond and step, fastest of 3, of the
-    batch path ("fastest") or of one bond at a time ("one by one")."""
-    proc = subprocess.run([args.kernel_benchmark, "3"], cwd=workdir, stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT, encoding="utf-8")
-    match = re.search(r"^%s: (\S+) ns per bond and step" % path, proc.stdout, re.M)
-    if proc.returncode != 0 or not match:
-        sys.exit("run_benchmarks.py: %s failed:\n%s" % (args.kernel_benchmark, proc.stdout))
-    nanoseconds = float(match.group(1))
-    return {"loop_s": nanoseconds * 1e-9, "ranks": 1, "steps": 1, "atoms": 0, "bonds": 1.0,
-            "kernel_ns": nanoseconds}
+def kernel_runners(args):
+    """Runners of the two kernel rows (soil-kernel-benchmark, fastest of 3 rounds, ns per bond
+    and step): the batch path ("fastest") runs the program, and the one-bond row, which follows it
+    in the same round, reads its "one by one" line from that same run."""
+    output = {}
+
+    def figure(path):
+        match = re.search(r"^%s: (\S+) ns per bond and step" % path, output["text"], re.M)
+        if not match:
+            sys.exit("run_benchmarks.py: %s printed no %r line:\n%s" % (args.kernel_benchmark, path, output["text"]))
+        nanoseconds = float(match.group(1))
+        return {"loop_s": nanoseconds * 1e-9, "ranks": 1, "steps": 1, "atoms": 0, "bonds": 1.0,
+                "kernel_ns": nanoseconds}
+
+    def batches(workdir):
+        proc = subprocess.run([args.kernel_benchmark, "3"], cwd=workdir, stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, encoding="utf-8")
+        if proc.returncode != 0:
+            sys.exit("run_benchmarks.py: %s failed:\n%s" % (args.kernel_benchmark, proc.stdout))
+        output["text"] = proc.stdout
+        return figure("fastest")
+
+    return batches, lambda workdir: figure("one by one")
 
 
 def configurations(args):
     """(scene, label, runner) for every configuration asked for."""
     chosen = []
     if "kernel" in args.only:
-        chosen.append(("kernel", "bond kernel alone, in batches (the adapter's path)",
-                       lambda workdir: run_kernel(args, workdir, "fastest")))
-        chosen.append(("kernel", "bond kernel alone, one bond at a time",
-                       lambda workdir: run_kernel(args, workdir, "one by one")))
+        batches, one_by_one = kernel_runners(args)
+        chosen.append(("kernel", "bond kernel alone, in batches (the adapter's path)", batches))
+        chosen.append(("kernel", "bond kernel alone, one bond at a time", one_by_one))
     for scene in ("block", "bed"):
         if scene in args.only:
             for label, entry, cohesion, bonded in DECK_CONFIGURATIONS:

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bond_test_support.h"
+#include "parallel_bond_batch.h"
 
 namespace {
 
