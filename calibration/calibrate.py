@@ -1,10 +1,14 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""Calibrates the ball normal stiffness K_n (N/m, PFC ball value) of the tillage
-deck until its steady-state DEM draught matches the Universal Earthmoving
-Equation, as Mak, Chen & Sadek (2012) did.
+"""Calibrates the tillage deck in two stages. The shear stage (shear_stage.py)
+chooses the rolling resistance and bond strength scale so that the virtual
+direct shear of the bin's material recovers the soil's input friction angle and
+cohesion. The draught stage calibrates the ball normal stiffness K_n (N/m, PFC
+ball value) until the steady-state DEM draught matches the Universal Earthmoving
+Equation, as Mak, Chen & Sadek (2012) did. With --stage both the two repeat
+until a shear stage keeps the parameters it started from (calibration/README.md).
 
-Method: evaluate the draught on a log-spaced bracket of K_n (runs in parallel),
+Draught stage: evaluate the draught on a log-spaced bracket of K_n (runs in parallel),
 check that the response is monotonic, then find the root of
 log(draught / target) in log K_n with a safeguarded secant (Illinois) step until
 the draught is within the tolerance of the target. Every finished run is cached
@@ -31,6 +35,7 @@ import run_tillage  # noqa: E402  (the tillage driver, examples/run_tillage.py)
 import soil_tools  # noqa: E402  (examples/soil_tools.py)
 
 import plot_calibration  # noqa: E402
+import shear_stage  # noqa: E402  (calibration/shear_stage.py)
 
 PAPER_STIFFNESS = plot_calibration.PAPER_STIFFNESS
 
@@ -51,14 +56,15 @@ def cache_key(soil, stiffness, settings):
 class DraughtRuns:
     """DEM draught as a function of K_n for one soil, cached on disk."""
 
-    def __init__(self, soil, options):
+    def __init__(self, soil, options, variables):
         self.soil = soil
         self.options = options
+        self.variables = dict(variables)
         # A changed deck, driver or build, or another rank count, is a new run.
         decks = sorted(glob.glob(os.path.join(run_tillage.COMMON_DIR, "*.in"))) + \
             [run_tillage.soil_file(soil), run_tillage.__file__, soil_tools.__file__]
         launcher = soil_tools.find_tool("launcher", options.launcher)
-        self.settings = {"variables": dict(options.var), "reduced": options.reduced,
+        self.settings = {"variables": self.variables, "reduced": options.reduced,
                          "ranks": options.ranks, "decks": soil_tools.file_digest(decks),
                          "build": soil_tools.build_digest(launcher)}
         self.cache_dir = os.path.join(options.cache_dir, soil)
@@ -78,8 +84,7 @@ class DraughtRuns:
             record["cached"] = True
             return record
         key = cache_key(self.soil, stiffness, self.settings)
-        variables = dict(self.options.var)
-        variables["ballNormalStiffness"] = "%.6e" % stiffness
+        variables = dict(self.variables, ballNormalStiffness="%.6e" % stiffness)
         started = time.time()
         try:
             case = run_tillage.run_case(self.soil, variables, ranks=self.options.ranks,
@@ -111,11 +116,10 @@ class DraughtRuns:
         return [self.results[k]["draught_mean_N"] for k in stiffnesses]
 
 
-def find_stiffness(runs, target, options):
+def find_stiffness(runs, target, options, bracket, bracket_points):
     """Bracket, check monotonicity, then Illinois steps in log K_n."""
-    low, high = math.log(options.bracket[0]), math.log(options.bracket[1])
-    points = [math.exp(low + (high - low) * k / (options.bracket_points - 1))
-              for k in range(options.bracket_points)]
+    low, high = math.log(bracket[0]), math.log(bracket[1])
+    points = [math.exp(low + (high - low) * k / (bracket_points - 1)) for k in range(bracket_points)]
     draughts = runs.evaluate(points)
     increasing = all(b > a for a, b in zip(draughts, draughts[1:]))
     decreasing = all(b < a for a, b in zip(draughts, draughts[1:]))
@@ -157,23 +161,59 @@ def uee_target(soil, options):
     return run_tillage.uee_draughts(uee, classes, given)[options.model]
 
 
-def write_outputs(summaries, options):
-    os.makedirs(options.output_dir, exist_ok=True)
-    runs_csv = os.path.join(options.output_dir, "calibration_runs.csv")
-    with open(runs_csv, "w", newline="") as handle:
+def write_csv(path, header, rows):
+    with open(path, "w", newline="") as handle:
         writer = csv.writer(handle)
-        writer.writerow(["soil", "ballNormalStiffness_N_m", "draught_mean_N", "draught_std_N",
-                         "uee_target_N", "wall_time_s", "cached"])
-        for summary in summaries:
-            for stiffness in sorted(summary["runs"].results):
-                r = summary["runs"].results[stiffness]
-                writer.writerow([summary["soil"], "%.6g" % stiffness, "%.4f" % r["draught_mean_N"],
-                                 "%.4f" % r["draught_std_N"], "%.4f" % summary["target"],
-                                 "%.1f" % r["wall_time_s"], int(r["cached"])])
-    plot = os.path.join(options.output_dir, "draught_vs_stiffness.png")
-    if any(summary["runs"].results for summary in summaries):
-        plot_calibration.main(runs_csv, plot)
-    return runs_csv, plot
+        writer.writerow(header)
+        writer.writerows(rows)
+
+
+def write_outputs(summaries, options):
+    """calibration_runs.csv and its plot; with a shear stage, calibration_shear_runs.csv
+    and the envelope plot. Returns the paths written."""
+    os.makedirs(options.output_dir, exist_ok=True)
+    paths = {"runs_csv": os.path.join(options.output_dir, "calibration_runs.csv"),
+             "plot": os.path.join(options.output_dir, "draught_vs_stiffness.png")}
+    rows = []
+    for summary in summaries:
+        for number, stage in enumerate(summary["rounds"], 1):
+            runs = stage.get("draught")
+            for stiffness in sorted(runs.results) if runs else ():
+                r = runs.results[stiffness]
+                rows.append([summary["soil"], number, runs.variables.get("rollingFrictionCoefficient", ""),
+                             runs.variables.get("bondStrengthScale", ""), "%.6g" % stiffness,
+                             "%.4f" % r["draught_mean_N"], "%.4f" % r["draught_std_N"], "%.4f" % summary["target"],
+                             "%.1f" % r["wall_time_s"], int(r["cached"])])
+    write_csv(paths["runs_csv"], ["soil", "round", "rollingFrictionCoefficient", "bondStrengthScale",
+                                  "ballNormalStiffness_N_m", "draught_mean_N", "draught_std_N", "uee_target_N",
+                                  "wall_time_s", "cached"], rows)
+    if rows:
+        plot_calibration.main(paths["runs_csv"], paths["plot"])
+    else:
+        del paths["plot"]
+    shear_rows = []
+    for summary in summaries:
+        for number, stage in enumerate(summary["rounds"], 1):
+            for evaluation, record in enumerate(stage.get("shear_records", ()), 1):
+                v = record["variables"]
+                phi, c = record["friction_angle_deg"], record["cohesion_Pa"]
+                shear_rows.append([summary["soil"], number, evaluation, v.get("ballNormalStiffness", ""),
+                                   v.get("rollingFriction", ""), v.get("rollingFrictionCoefficient", ""),
+                                   v.get("bondStrengthScale", ""), "%.3f" % phi["dem"], "%.3f" % phi["ci95_low"],
+                                   "%.3f" % phi["ci95_high"], "%.1f" % c["dem"], "%.1f" % c["ci95_low"],
+                                   "%.1f" % c["ci95_high"], "%.4f" % record["fit_r_squared_lowest"],
+                                   "%.1f" % record["wall_time_s"], int(record["cached"])])
+    if shear_rows:
+        paths["shear_csv"] = os.path.join(options.output_dir, "calibration_shear_runs.csv")
+        paths["envelopes"] = os.path.join(options.output_dir, "shear_envelopes.png")
+        write_csv(paths["shear_csv"], ["soil", "round", "evaluation", "ballNormalStiffness_N_m", "rollingFriction",
+                                       "rollingFrictionCoefficient", "bondStrengthScale", "friction_angle_deg",
+                                       "friction_angle_ci95_low", "friction_angle_ci95_high", "cohesion_Pa",
+                                       "cohesion_ci95_low", "cohesion_ci95_high", "fit_r_squared_lowest",
+                                       "wall_time_s", "cached"], shear_rows)
+        plot_calibration.envelopes([(s["soil"], s["shear_before"], s["shear_after"]) for s in summaries
+                                    if s.get("shear_before")], paths["envelopes"])
+    return paths
 
 
 def machine_description():
@@ -189,36 +229,153 @@ def machine_description():
     return "%s, %d cores, %s" % (model, os.cpu_count(), platform.platform())
 
 
-def write_results(summaries, options, runs_csv, plot, wall_time):
+def micro_parameters(summary, options):
+    """The final deck values of one soil, for RESULTS.md."""
+    given, classes = run_tillage.case_inputs(summary["soil"], summary["variables"], options.ranks, options.reduced)
+
+    def value(name):
+        return run_tillage.effective_value(classes, given, name)
+    phi = float(value("soilFrictionAngle"))
+    friction = shear_stage.particle_friction(classes, given)
+    cohesion = float(value("soilCohesion")) * float(value("bondStrengthScale"))
+    rule = value("bondStrengthRule")
+    tensile = cohesion if rule == "cohesion" else cohesion / math.tan(math.radians(phi))
+    rolling = value("rollingFriction")
+    stiffness = summary["stiffness"]
+    return [("K_n, ball normal stiffness (N/m)", "%.4g" % stiffness if stiffness else "– (%s)" % value("ballNormalStiffness")),
+            ("K_s/K_n (-)", value("ballStiffnessRatio")), ("particle friction coefficient (-)", "%.4g" % friction),
+            ("rolling resistance", "%s, mu_r = %s" % (rolling, value("rollingFrictionCoefficient"))
+             if rolling != "none" else "none"),
+            ("bond normal / shear stiffness (Pa/m)", "%s / %s" % (value("bondNormalStiffness"), value("bondShearStiffness"))),
+            ("bond radius multiplier (-)", value("bondRadiusMultiplier")),
+            ("bond strength rule", rule), ("bond strength scale (-)", value("bondStrengthScale")),
+            ("bond cohesion c x scale (Pa)", "%.0f" % cohesion),
+            ("bond tensile strength (Pa)", "%.0f" % tensile),
+            ("local damping (-)", value("localDamping"))]
+
+
+def shear_line(record):
+    phi, c = record["friction_angle_deg"], record["cohesion_Pa"]
+    return ("phi %.1f deg [%.1f, %.1f], c %.2f kPa [%.2f, %.2f], lowest R^2 %.3f"
+            % (phi["dem"], phi["ci95_low"], phi["ci95_high"], c["dem"] / 1e3, c["ci95_low"] / 1e3,
+               c["ci95_high"] / 1e3, record["fit_r_squared_lowest"]))
+
+
+def write_results(summaries, options, paths, wall_time):
+    here = os.path.dirname(os.path.abspath(options.results))
     lines = ["# Calibration results", "",
              "Generated by `calibration/calibrate.py` on %s; do not edit by hand."
              % datetime.date.today().isoformat(), "",
              "Command: `%s`" % " ".join(sys.argv), "",
-             "Machine: %s. Wall time: %.0f s (%.1f min) with %d jobs of %d MPI rank(s)."
-             % (machine_description(), wall_time, wall_time / 60, options.jobs, options.ranks), "",
+             "Machine: %s. Wall time: %.0f s (%.1f min) with %d jobs of %d MPI rank(s), direct shears on %d."
+             % (machine_description(), wall_time, wall_time / 60, options.jobs, options.ranks, options.shear_ranks), "",
              "| soil | UEE target draught (N, %s model) | K_n* (N/m) | DEM draught at K_n* (N) | paper K_n (N/m) | outcome |"
              % options.model, "|---|---|---|---|---|---|"]
     for s in summaries:
         if s["stiffness"] is None:
             lines.append("| %s | %.1f | – | – | %.0f | %s |" % (s["soil"], s["target"], PAPER_STIFFNESS[s["soil"]], s["outcome"]))
         else:
-            draught = s["runs"].results[s["stiffness"]]["draught_mean_N"]
-            lines.append("| %s | %.1f | %.4g | %.1f | %.0f | %s |"
-                         % (s["soil"], s["target"], s["stiffness"], draught, PAPER_STIFFNESS[s["soil"]], s["outcome"]))
+            lines.append("| %s | %.1f | %.4g | %.1f | %.0f | %s |" % (s["soil"], s["target"], s["stiffness"], s["draught"],
+                                                                    PAPER_STIFFNESS[s["soil"]], s["outcome"]))
+    if any(s.get("shear_before") for s in summaries):
+        lines += ["", "## Direct shear of the bin's material", "",
+                  "Input c and phi beside the DEM's (mean over %d specimens, 95%% interval), before the shear "
+                  "stage (the decks' values) and after it; tolerance %.1f deg and %.0f%%."
+                  % (options.shear_specimens, options.phi_tolerance, 100 * options.cohesion_tolerance), "",
+                  "| soil | input | before | after | shear stage |", "|---|---|---|---|---|"]
+        for s in summaries:
+            if s.get("shear_before"):
+                targets = s["shear_targets"]
+                lines.append("| %s | phi %.1f deg, c %.2f kPa | %s | %s | %s |"
+                             % (s["soil"], targets["phi"], targets["c"] / 1e3, shear_line(s["shear_before"]),
+                                shear_line(s["shear_after"]), s["shear_outcome"]))
+    lines += ["", "## Micro-parameters", "", "| parameter | " + " | ".join(s["soil"] for s in summaries) + " |",
+              "|---|" + "---|" * len(summaries)]
+    tables = [micro_parameters(s, options) for s in summaries]
+    for row in range(len(tables[0])):
+        lines.append("| %s | %s |" % (tables[0][row][0], " | ".join(t[row][1] for t in tables)))
     lines += ["", "Inputs: the decks' defaults (`examples/README.md`) with these overrides: %s%s."
-              % (json.dumps(dict(options.var)) if options.var else "none",
-                 "; reduced scene" if options.reduced else ""),
-              "Tolerance %.0f%% of the target; bracket %g..%g N/m (%d points)."
-              % (100 * options.tolerance, options.bracket[0], options.bracket[1], options.bracket_points),
-              "", "Every run: `%s`; plot: `%s`." % (os.path.relpath(runs_csv, os.path.dirname(os.path.abspath(options.results))),
-                                                  os.path.relpath(plot, os.path.dirname(os.path.abspath(options.results)))), ""]
+              % (json.dumps(dict(options.var)) if options.var else "none", "; reduced scene" if options.reduced else ""),
+              "Draught tolerance %.0f%% of the target; first bracket %g..%g N/m (%d points)."
+              % (100 * options.tolerance, options.bracket[0], options.bracket[1], options.bracket_points), ""]
+    files = ["`%s`" % os.path.relpath(paths[k], here) for k in ("runs_csv", "plot", "shear_csv", "envelopes") if k in paths]
+    lines += ["Files: %s." % ", ".join(files), ""]
     with open(options.results, "w") as handle:
         handle.write("\n".join(lines))
+
+
+def calibrate_soil(soil, target, options):
+    """The stages of one soil (options.stage) and their rounds; the summary of RESULTS.md."""
+    summary = {"soil": soil, "target": target, "rounds": [], "stiffness": None, "draught": None,
+               "variables": dict(options.var)}
+    shear_runs = shear_stage.ShearRuns(soil, options) if options.stage != "draught" else None
+    variables = dict(options.var)
+    stiffness = shear_gap = None
+    start = (0.0, 1.0)  # the shear stage's friction knob and strength scale: the deck's values
+    try:
+        if isinstance(target, str):
+            raise CalibrationError("no UEE target for the %s soil: %s" % (soil, target))
+        for number in range(1, options.rounds + 1):
+            stage = {}
+            summary["rounds"].append(stage)
+            if shear_runs:
+                first = len(shear_runs.history)
+                found = shear_stage.shear_stage(shear_runs, variables, options, start)
+                start = (found["knob"], found["scale"])
+                stage["shear_records"] = shear_runs.history[first:]
+                summary.setdefault("shear_before", stage["shear_records"][0])
+                summary.update(shear_after=stage["shear_records"][-1], shear_targets=found["targets"],
+                               shear_outcome="%s (round %d)" % (found["outcome"], number))
+                print("%s soil, round %d: shear stage %s: %s, strength scale %.4g"
+                      % (soil, number, found["outcome"], found["settings"], found["scale"]), flush=True)
+                if not found["usable"]:
+                    raise CalibrationError("shear stage: %s" % found["outcome"])
+                # phi out of reach: the draught stage goes on with the best phi and the c found.
+                shear_gap = None if found["converged"] else "shear stage: " + found["outcome"]
+                variables = found["variables"]
+                summary["variables"] = dict(variables)
+                if number > 1 and not found["moved"]:
+                    summary["outcome"] = "converged: the shear stage of round %d kept its parameters" % number
+                    break
+            if options.stage == "shear":
+                summary["outcome"] = "shear stage only"
+                break
+            draught_variables = {k: v for k, v in variables.items() if k != "ballNormalStiffness"}
+            runs = DraughtRuns(soil, options, draught_variables)
+            stage["draught"] = runs
+            print("%s soil, round %d: UEE %s-tool draught target %.2f N" % (soil, number, options.model, target), flush=True)
+            if stiffness is None:
+                bracket, points = options.bracket, options.bracket_points
+            else:  # later rounds: around the last K_n*
+                bracket, points = (stiffness / options.round_bracket, stiffness * options.round_bracket), 2
+            stiffness, how = find_stiffness(runs, target, options, bracket, points)
+            summary.update(stiffness=stiffness, draught=runs.results[stiffness]["draught_mean_N"])
+            variables = dict(variables, ballNormalStiffness="%.6e" % stiffness)
+            summary["variables"] = dict(variables)
+            summary["outcome"] = "%s (round %d)" % (how, number)
+            print("%s soil: K_n* = %.4g N/m (%s; paper: %.0f N/m)" % (soil, stiffness, how, PAPER_STIFFNESS[soil]))
+            if options.stage == "draught":
+                break
+        else:
+            if options.stage == "both":
+                summary["outcome"] = "not converged: the shear stage still moved after %d rounds; last K_n* %s" \
+                    % (options.rounds, summary["outcome"])
+        if shear_gap:
+            summary["outcome"] = "not calibrated in full: %s; %s" % (shear_gap, summary["outcome"])
+    except (CalibrationError, shear_stage.ShearStageError) as failure:
+        summary["outcome"] = "not calibrated: %s" % failure
+        summary["stiffness"] = None
+        print("%s soil: %s" % (soil, summary["outcome"]))
+    summary["calibrated"] = not summary["outcome"].startswith("not") and (options.stage == "shear" or
+                                                                          summary["stiffness"] is not None)
+    return summary
 
 
 def parse_arguments(argv):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--soil", choices=["coarse", "fine", "both"], default="both")
+    parser.add_argument("--stage", choices=["shear", "draught", "both"], default="both",
+                        help="shear: direct-shear stage only; draught: K_n stage only; both (default): both, repeated")
     parser.add_argument("--model", choices=["narrow", "wide"], default="narrow",
                         help="UEE model of the target draught (default narrow: McKyes-Ali crescents)")
     parser.add_argument("--jobs", type=int, default=2, help="DEM runs at once (default 2)")
@@ -226,8 +383,24 @@ def parse_arguments(argv):
     parser.add_argument("--bracket", type=float, nargs=2, default=[1.0e3, 1.0e5], metavar=("LOW", "HIGH"),
                         help="K_n bracket in N/m (default 1e3 1e5)")
     parser.add_argument("--bracket-points", type=int, default=4, help="log-spaced K_n values first run (>= 2)")
+    parser.add_argument("--round-bracket", type=float, default=1.5,
+                        help="later rounds bracket K_n* / F .. K_n* x F, 2 points (default 1.5)")
     parser.add_argument("--tolerance", type=float, default=0.02, help="relative draught tolerance (default 0.02)")
     parser.add_argument("--max-iterations", type=int, default=8)
+    parser.add_argument("--rounds", type=int, default=3, help="most shear + draught rounds of --stage both (default 3)")
+    parser.add_argument("--rolling-model", choices=["cdt", "epsd", "epsd2", "epsd3"], default="epsd2",
+                        help="rolling resistance the shear stage sets (default epsd2)")
+    parser.add_argument("--rolling-max", type=float, default=0.5,
+                        help="largest rolling resistance mu_r of the shear stage, in (0, 1] (default 0.5)")
+    parser.add_argument("--friction-min", type=float, default=0.1,
+                        help="smallest particle friction of the shear stage, >= 0 (default 0.1)")
+    parser.add_argument("--phi-tolerance", type=float, default=2.0, help="friction angle tolerance, deg (default 2)")
+    parser.add_argument("--cohesion-tolerance", type=float, default=0.1, help="relative cohesion tolerance (default 0.1)")
+    parser.add_argument("--shear-evaluations", type=int, default=8, help="most direct shears per shear stage (default 8)")
+    parser.add_argument("--shear-specimens", type=int, default=2, help="specimens per direct shear (>= 2, default 2)")
+    parser.add_argument("--shear-ranks", type=int, default=2, help="MPI ranks of a direct shear (default 2)")
+    parser.add_argument("--shear-scene", choices=["tillage", "small"], default="tillage",
+                        help="direct-shear sample (default tillage; small: the test suite's)")
     parser.add_argument("--reduced", action="store_true", help="the reduced scene of the test suite")
     parser.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                         help="deck variable override (SI units), repeatable")
@@ -242,6 +415,14 @@ def parse_arguments(argv):
         parser.error("--bracket needs 0 < LOW < HIGH and --bracket-points >= 2")
     if not (0 < options.tolerance < 1) or options.jobs < 1 or options.ranks < 1:
         parser.error("--tolerance must be in (0, 1); --jobs and --ranks >= 1")
+    if not (0 < options.rolling_max <= 1 and options.friction_min >= 0):
+        parser.error("--rolling-max must be in (0, 1] and --friction-min >= 0")
+    if not (options.phi_tolerance > 0 and 0 < options.cohesion_tolerance < 1):
+        parser.error("--phi-tolerance must be > 0 deg and --cohesion-tolerance in (0, 1)")
+    if options.shear_evaluations < 2 or options.shear_specimens < 2 or options.shear_ranks < 1 or options.rounds < 1:
+        parser.error("--shear-evaluations and --shear-specimens must be >= 2, --shear-ranks and --rounds >= 1")
+    if not options.round_bracket > 1:
+        parser.error("--round-bracket must be > 1")
     return options
 
 
@@ -251,25 +432,14 @@ def main(argv):
     soils = ["coarse", "fine"] if options.soil == "both" else [options.soil]
     # Every soil's inputs and tools are checked before the first DEM run.
     targets = {soil: uee_target(soil, options) for soil in soils}
-    summaries = []
-    for soil in soils:
-        runs = DraughtRuns(soil, options)
-        target = float("nan")
-        try:
-            if isinstance(targets[soil], str):
-                raise CalibrationError("no UEE target for the %s soil: %s" % (soil, targets[soil]))
-            target = targets[soil]
-            print("%s soil: UEE %s-tool draught target %.2f N" % (soil, options.model, target), flush=True)
-            stiffness, outcome = find_stiffness(runs, target, options)
-            print("%s soil: K_n* = %.4g N/m (%s; paper: %.0f N/m)" % (soil, stiffness, outcome, PAPER_STIFFNESS[soil]))
-        except CalibrationError as failure:
-            stiffness, outcome = None, "not calibrated: %s" % failure
-            print("%s soil: %s" % (soil, outcome))
-        summaries.append({"soil": soil, "target": target, "runs": runs, "stiffness": stiffness, "outcome": outcome})
-    runs_csv, plot = write_outputs(summaries, options)
-    write_results(summaries, options, runs_csv, plot, time.time() - started)
-    print("wrote %s, %s, %s" % (runs_csv, plot, options.results))
-    return 0 if all(s["stiffness"] is not None for s in summaries) else 1
+    if options.stage != "draught":
+        for soil in soils:
+            shear_stage.direct_shear_arguments(soil, dict(options.var), options)
+    summaries = [calibrate_soil(soil, targets[soil], options) for soil in soils]
+    paths = write_outputs(summaries, options)
+    write_results(summaries, options, paths, time.time() - started)
+    print("wrote %s" % ", ".join(sorted(paths.values()) + [options.results]))
+    return 0 if all(s["calibrated"] for s in summaries) else 1
 
 
 if __name__ == "__main__":

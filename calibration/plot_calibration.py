@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""Draught vs ball normal stiffness with the UEE target, one panel per soil
-(needs python3-matplotlib).
+"""Draught vs ball normal stiffness with the UEE target, one panel per soil and a
+line per round of the calibration; and (envelopes) the direct-shear envelopes of
+the shear stage (needs python3-matplotlib).
 Usage: plot_calibration.py calibration_runs.csv out.png"""
+import math
 import os
 import sys
 
@@ -12,24 +14,33 @@ import soil_tools  # noqa: E402  (examples/soil_tools.py)
 PAPER_STIFFNESS = {"coarse": 6.0e3, "fine": 2.0e4}  # N/m, Mak et al. (2012)
 
 
-def main(runs_csv, output):
+def pyplot():
     try:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
         raise soil_tools.SoilError("the calibration plot needs matplotlib: install python3-matplotlib")
+    return plt
+
+
+def main(runs_csv, output):
+    plt = pyplot()
     rows = soil_tools.read_csv(runs_csv)
     soils = sorted(set(r["soil"] for r in rows))
     if not soils:
         raise soil_tools.SoilError("%s holds no run to plot" % runs_csv, soil_tools.RUN_FAILURE)
     figure, axes = plt.subplots(1, len(soils), figsize=(5.5 * len(soils), 4.2), squeeze=False)
     for axis, soil in zip(axes[0], soils):
-        mine = sorted((float(r["ballNormalStiffness_N_m"]), float(r["draught_mean_N"]),
-                       float(r["draught_std_N"])) for r in rows if r["soil"] == soil)
         target = float(next(r["uee_target_N"] for r in rows if r["soil"] == soil))
-        axis.errorbar([m[0] for m in mine], [m[1] for m in mine], yerr=[m[2] for m in mine],
-                      marker="o", capsize=3, label="DEM steady draught (± std)")
+        for number in sorted(set(int(r["round"]) for r in rows if r["soil"] == soil)):
+            mine = [r for r in rows if r["soil"] == soil and int(r["round"]) == number]
+            points = sorted((float(r["ballNormalStiffness_N_m"]), float(r["draught_mean_N"]),
+                             float(r["draught_std_N"])) for r in mine)
+            shear = ", mu_r %s, scale %s" % (mine[0]["rollingFrictionCoefficient"], mine[0]["bondStrengthScale"]) \
+                if mine[0]["bondStrengthScale"] else ""
+            axis.errorbar([m[0] for m in points], [m[1] for m in points], yerr=[m[2] for m in points],
+                          marker="o", capsize=3, label="DEM draught (± std), round %d%s" % (number, shear))
         axis.axhline(target, color="C3", linestyle="--", label="UEE target %.0f N" % target)
         axis.axvline(PAPER_STIFFNESS[soil], color="0.5", linestyle=":",
                      label="paper K_n %.0f N/m" % PAPER_STIFFNESS[soil])
@@ -38,6 +49,38 @@ def main(runs_csv, output):
         axis.set_ylabel("draught (N)")
         axis.set_title("%s soil" % soil)
         axis.grid(True, which="both", alpha=0.3)
+        axis.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(output, dpi=120)
+    plt.close(figure)
+
+
+def envelope_points(record):
+    return [(p["normal_Pa"] / 1e3, p["shear_Pa"] / 1e3) for p in record["peaks"]]
+
+
+def envelopes(soils, output):
+    """soils: (name, record before, record after) of ShearRuns; input line, DEM peaks
+    and fitted line before and after the shear stage, a panel per soil."""
+    plt = pyplot()
+    figure, axes = plt.subplots(1, len(soils), figsize=(5.5 * len(soils), 4.2), squeeze=False)
+    for axis, (soil, before, after) in zip(axes[0], soils):
+        top = 1.15 * max(p[0] for record in (before, after) for p in envelope_points(record))
+        c, phi = after["cohesion_Pa"]["input"] / 1e3, after["friction_angle_deg"]["input"]
+        axis.plot([0, top], [c, c + top * math.tan(math.radians(phi))], "r--",
+                  label="input: c %.2f kPa, phi %.1f deg" % (c, phi))
+        for record, name, marker in ((before, "before", "o"), (after, "after", "s")):
+            points = envelope_points(record)
+            c, phi = record["cohesion_Pa"]["dem"] / 1e3, record["friction_angle_deg"]["dem"]
+            dots, = axis.plot([p[0] for p in points], [p[1] for p in points], marker, linestyle="none")
+            axis.plot([0, top], [c, c + top * math.tan(math.radians(phi))], color=dots.get_color(),
+                      label="DEM %s: c %.2f kPa, phi %.1f deg" % (name, c, phi))
+        axis.set_xlim(0, top)
+        axis.set_ylim(bottom=0)
+        axis.set_xlabel("normal stress at peak (kPa)")
+        axis.set_ylabel("peak shear stress (kPa)")
+        axis.set_title("%s soil: direct shear, before and after the shear stage" % soil)
+        axis.grid(True, alpha=0.3)
         axis.legend(fontsize=8)
     figure.tight_layout()
     figure.savefig(output, dpi=120)

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""A two-point miniature of the K_n calibration on the reduced tillage scene:
+"""A two-point miniature of the K_n calibration (--stage draught) on the reduced tillage scene:
 bracket, one root-finding step, CSV, PNG and RESULTS.md written; a second
 invocation reuses every cached run and reports the same numbers. The cache
 key changes with the number of MPI ranks and with the build (a launcher
@@ -27,7 +27,7 @@ def run_calibrate(workdir, *extra):
 
 
 def calibrate(workdir):
-    code, lines = run_calibrate(workdir, "--bracket", "1e3", "3e4", "--bracket-points", "2",
+    code, lines = run_calibrate(workdir, "--stage", "draught", "--bracket", "1e3", "3e4", "--bracket-points", "2",
                                 "--max-iterations", "1", "--jobs", "2")
     output = "\n".join(lines)
     print(output)
@@ -44,7 +44,7 @@ def check_bad_input(workdir):
 
 
 def run_key(options, stiffness=1e3):
-    runs = calibration.DraughtRuns("coarse", options)
+    runs = calibration.DraughtRuns("coarse", options, {})
     return calibration.cache_key("coarse", stiffness, runs.settings)
 
 

@@ -26,7 +26,7 @@ T_975_ONE_DOF = math.tan(0.475 * math.pi)  # Student's t with 1 degree of freedo
 
 
 def run_driver(out, *extra):
-    command = [sys.executable, SCRIPT, "--small", "--ranks", "2", "--output-dir", out] + list(extra)
+    command = [sys.executable, SCRIPT, "--scene", "small", "--ranks", "2", "--output-dir", out] + list(extra)
     if "--launcher" not in extra:
         command += ["--launcher", soil_tools.find_tool("launcher")]
     return soil_tools.run(command, decktest.ROOT, timeout=900)
@@ -82,7 +82,7 @@ def test():
     check_failures(out)
     code, lines = run_driver(out)
     print("\n".join(lines[-40:]))
-    decktest.require(code == 0, "run_direct_shear.py --small finished (rc %d)" % code)
+    decktest.require(code == 0, "run_direct_shear.py --scene small finished (rc %d)" % code)
     for name in OUTPUTS:
         path = os.path.join(out, name)
         decktest.require(os.path.isfile(path) and os.path.getsize(path) > 0, "%s written" % name)

@@ -25,17 +25,21 @@ sys.path.insert(0, os.path.dirname(HERE))
 import soil_tools  # noqa: E402  (examples/soil_tools.py)
 from soil_tools import SoilError  # noqa: E402
 
-# Sample geometry and loading path (SI). "small" is the pipeline check of the
-# test suite: too few particles across the box for a meaningful envelope.
+# Sample geometry and loading path (SI; lengths in particle diameters d, so that
+# --particle-diameter scales the box with the particles). "small" is the pipeline
+# check of the test suite: too few particles across the box for a meaningful
+# envelope. "tillage" is the calibration's box for the tillage bin's particles
+# (calibration/README.md): 12 d across (10 of the largest), 8 d high, at the normal
+# stresses of the blade's working depth, sheared 30% of L: the loose bin material
+# still hardens at 10% (examples/direct_shear/README.md).
 SCENES = {
-    "full": {"box_length": 0.06, "lower_height": 0.02, "particle_diameter": 0.004,
-             "shear_distance": 0.006, "shear_speed": 0.01,
-             "normal_stresses": (5e3, 10e3, 20e3, 40e3), "specimens": 3},
-    "small": {"box_length": 0.036, "lower_height": 0.012, "particle_diameter": 0.006,
-              "shear_distance": 0.003, "shear_speed": 0.03,
-              "normal_stresses": (5e3, 15e3, 40e3), "specimens": 2},
+    "full": {"particle_diameter": 0.004, "box_diameters": 15, "lower_diameters": 5, "travel_diameters": 1.5,
+             "shear_speed": 0.01, "normal_stresses": (5e3, 10e3, 20e3, 40e3), "specimens": 3},
+    "small": {"particle_diameter": 0.006, "box_diameters": 6, "lower_diameters": 2, "travel_diameters": 0.5,
+              "shear_speed": 0.03, "normal_stresses": (5e3, 15e3, 40e3), "specimens": 2},
+    "tillage": {"particle_diameter": 0.018, "box_diameters": 12, "lower_diameters": 4, "travel_diameters": 3.6,
+                "shear_speed": 0.01, "normal_stresses": (0.5e3, 2e3, 4e3), "specimens": 2},
 }
-SIZE_SPREAD = 0.2          # diameters uniform in (1 +- SIZE_SPREAD) x particle_diameter
 PACKING_GUESS = 0.6        # sizes the particle count for a sample of 2 x lower_height
 POURING_FRACTION = 0.3     # solid fraction of the random column the particles fall from
 SETTLE_CHECK_TIME = 0.02   # s between checks of the kinetic energy while settling
@@ -43,14 +47,16 @@ SETTLE_ENERGY_RATIO = 1e-3 # settled: kinetic energy / (total weight x mean diam
 SETTLE_MAX_TIME = 2.0      # s
 LOAD_CHECK_TIME = 0.01     # s between checks of the platen force while loading
 LOAD_TOLERANCE = 0.02      # loaded: mean platen force within 2% of the target
-LOAD_MAX_TIME = 1.0        # s
+LOAD_MAX_TIME = 8.0        # s
 TIME_STEP_FRACTION = 0.25  # of the critical step of the smallest bonded pair (model.in)
 SERVO_RESPONSE_STEPS = 200 # servo time constant against the sample's stiffness (shear.in)
 SERVO_MAX_SPEED = 0.05     # m/s
-RECORD_DISPLACEMENT = 2e-5 # m of shear between records
+RECORD_DIAMETERS = 0.005   # of the particle diameter: shear travel between records
 SMOOTHING_WINDOW = 0.1     # of the particle diameter: moving average before the peak
 MIN_PARTICLES_ACROSS = 10  # box length / particle diameter below which a warning is printed
 CONFIDENCE = 0.95          # of the interval of c and phi over the specimens
+# --rolling-friction names and LIGGGHTS' rolling_friction models.
+ROLLING_MODELS = {"none": "off", "cdt": "cdt", "epsd": "epsd", "epsd2": "epsd2", "epsd3": "epsd3"}
 
 SETTLED_LINE = re.compile(r"^settled: t = (\S+) s, kinetic energy ratio (\S+)")
 TIME_STEP_LINE = re.compile(r"^time step (\S+) s = (\S+) x the critical step (\S+) s")
@@ -63,13 +69,22 @@ def parse_arguments(argv):
     parser.add_argument("--launcher", help="liggghts-soil (default: $SOIL_LAUNCHER, PATH, "
                         "<repo>/build/liggghts-soil)")
     parser.add_argument("--output-dir", default="direct_shear_output", help="results directory")
-    parser.add_argument("--small", action="store_true", help="small, fast sample (pipeline check)")
+    parser.add_argument("--scene", choices=sorted(SCENES), default="full",
+                        help="sample: full (default), small (pipeline check) or tillage (the calibration's)")
+    parser.add_argument("--particle-diameter", type=float,
+                        help="median particle diameter d (m); the box scales with it (default per scene)")
+    parser.add_argument("--particle-size-spread", type=float, default=0.2,
+                        help="s: diameters in d (1 +- s), in [0, 0.5) (-)")
+    parser.add_argument("--size-distribution", choices=("uniform", "three_sizes"), default="uniform",
+                        help="uniform in d (1 +- s), or equal numbers of d (1 - s), d, d (1 + s) as the tillage bin")
     parser.add_argument("--specimens", type=int,
-                        help="specimens, seeds --seed, --seed + 1, ... (>= 2; default 3, small 2)")
+                        help="specimens, seeds --seed, --seed + 1, ... (>= 2; default per scene)")
     parser.add_argument("--soil-cohesion", type=float, default=2000.0, help="c (Pa)")
     parser.add_argument("--soil-friction-angle", type=float, default=35.0, help="phi (degrees)")
     parser.add_argument("--soil-tensile-strength", type=float,
                         help="bond tensile strength overriding c cot(phi) (Pa)")
+    parser.add_argument("--bond-strength-scale", type=float, default=1.0,
+                        help="multiplies the cohesion and tensile strength the bond strengths come from (> 0, -)")
     parser.add_argument("--strength-rule", default="tension_cutoff",
                         help="bondStrengthRule of examples/common/strength_rule.in")
     parser.add_argument("--strength-scatter-cov", type=float, default=0.0,
@@ -89,7 +104,14 @@ def parse_arguments(argv):
     parser.add_argument("--wall-friction", type=float, default=0.0,
                         help="particle-box and particle-platen friction coefficient (-)")
     parser.add_argument("--bond-stiffness", type=float, default=1e7,
-                        help="bond normal and shear stiffness (Pa/m)")
+                        help="bond normal stiffness (Pa/m)")
+    parser.add_argument("--bond-shear-stiffness", type=float, help="bond shear stiffness (Pa/m); default --bond-stiffness")
+    parser.add_argument("--rolling-friction", choices=sorted(ROLLING_MODELS), default="none",
+                        help="rolling resistance of particle contacts (LIGGGHTS rolling_friction)")
+    parser.add_argument("--rolling-friction-coefficient", type=float, default=0.1,
+                        help="mu_r, in [0, 1] (-)")
+    parser.add_argument("--rolling-viscous-damping", type=float, default=0.3, help="eta_r of epsd, epsd3, in [0, 1] (-)")
+    parser.add_argument("--rolling-stiffness-factor", type=float, default=2.25, help="epsd3 rolling spring factor, >= 1 (-)")
     parser.add_argument("--bond-radius-multiplier", type=float, default=1.0, help="R_m (-)")
     parser.add_argument("--bond-gap", type=float, default=0.05,
                         help="pairs closer than (1+G)(r_i+r_j) are bonded (-)")
@@ -97,14 +119,36 @@ def parse_arguments(argv):
     parser.add_argument("--local-damping", type=float, default=0.7, help="PFC local damping (-)")
     parser.add_argument("--seed", type=int, default=20120117, help="particle layout seed of the first specimen")
     args = parser.parse_args(argv)
-    scene = SCENES["small" if args.small else "full"]
+    scene = SCENES[args.scene]
     args.specimens = scene["specimens"] if args.specimens is None else args.specimens
     args.normal_stresses = args.normal_stresses or scene["normal_stresses"]
+    args.particle_diameter = args.particle_diameter or scene["particle_diameter"]
+    args.bond_shear_stiffness = args.bond_shear_stiffness or args.bond_stiffness
+    for name, value, valid, text in (
+            ("--particle-diameter", args.particle_diameter, args.particle_diameter > 0, "> 0 m"),
+            ("--particle-size-spread", args.particle_size_spread, 0 <= args.particle_size_spread < 0.5, "[0, 0.5)"),
+            ("--bond-strength-scale", args.bond_strength_scale, args.bond_strength_scale > 0, "> 0"),
+            ("--rolling-friction-coefficient", args.rolling_friction_coefficient,
+             0 <= args.rolling_friction_coefficient <= 1, "[0, 1]"),
+            ("--rolling-viscous-damping", args.rolling_viscous_damping, 0 <= args.rolling_viscous_damping <= 1, "[0, 1]"),
+            ("--rolling-stiffness-factor", args.rolling_stiffness_factor, args.rolling_stiffness_factor >= 1, ">= 1")):
+        if not (math.isfinite(value) and valid):
+            raise SoilError("%s %g is outside its valid range %s" % (name, value, text))
     if args.specimens < 2:
         raise SoilError("--specimens %d: at least 2 are needed for an interval" % args.specimens)
     if len(args.normal_stresses) < 2 or min(args.normal_stresses) <= 0:
         raise SoilError("--normal-stresses: at least two positive normal stresses (Pa) are needed")
     return args
+
+
+def scene_geometry(args):
+    """The sample's lengths (m) for the scene and particle diameter of args."""
+    scene = SCENES[args.scene]
+    d = args.particle_diameter
+    return {"particle_diameter": d, "box_length": scene["box_diameters"] * d,
+            "lower_height": scene["lower_diameters"] * d, "shear_distance": scene["travel_diameters"] * d,
+            "shear_speed": scene["shear_speed"], "size_spread": args.particle_size_spread,
+            "size_distribution": args.size_distribution}
 
 
 def require_matplotlib():
@@ -165,18 +209,24 @@ def column_height(scene):
 def random_particles(scene, seed):
     """Non-overlapping particles at random places (random sequential addition)
     in a column over the box floor, loose enough to place quickly, with
-    diameters uniform in (1 +- SIZE_SPREAD) d."""
+    diameters uniform in (1 +- s) d or in equal numbers of (1 - s) d, d, (1 + s) d."""
     rng = random.Random(seed)
-    d = scene["particle_diameter"]
-    d_min, d_max = d * (1 - SIZE_SPREAD), d * (1 + SIZE_SPREAD)
+    d, spread = scene["particle_diameter"], scene["size_spread"]
+    d_min, d_max = d * (1 - spread), d * (1 + spread)
     length = scene["box_length"]
-    mean_cube = (d_max ** 4 - d_min ** 4) / (4 * (d_max - d_min))  # E[d^3]
+    if scene["size_distribution"] == "three_sizes":
+        sizes = (d_min, d, d_max)
+        draw = lambda: rng.choice(sizes)  # noqa: E731
+        mean_cube = sum(x ** 3 for x in sizes) / 3
+    else:
+        draw = lambda: rng.uniform(d_min, d_max)  # noqa: E731
+        mean_cube = (d_max ** 4 - d_min ** 4) / (4 * (d_max - d_min)) if spread > 0 else d ** 3  # E[d^3]
     count = int(round(sample_solid(scene) / (math.pi / 6 * mean_cube)))
     height = column_height(scene)
     cells = {}  # (i, j, k) of a d_max grid -> particles whose centre lies in it
     particles = []
     while len(particles) < count:
-        diameter = rng.uniform(d_min, d_max)
+        diameter = draw()
         r = 0.5 * diameter
         centre = (rng.uniform(r, length - r), rng.uniform(r, length - r), rng.uniform(r, height - r))
         cell = tuple(int(x // d_max) for x in centre)
@@ -243,21 +293,25 @@ def make_specimen(work, scene, seed, density):
 def model_inputs(args, scene, work):
     """Deck variables of model.in, shared by both stages."""
     phi = math.radians(args.soil_friction_angle)
-    d = scene["particle_diameter"]
+    d, spread = scene["particle_diameter"], scene["size_spread"]
     kn = 0.5 * args.ball_normal_stiffness  # two equal balls in series (examples/README.md)
+    scale = args.bond_strength_scale
     tensile = ("print 'bond tensile strength from the strength rule'" if args.soil_tensile_strength is None
                else "fix soilTensile all property/global soilTensileStrength peratomtypepair 2 "
-                    + " ".join([repr(args.soil_tensile_strength)] * 4))
+                    + " ".join([repr(scale * args.soil_tensile_strength)] * 4))
     friction = args.particle_friction if args.particle_friction is not None else math.tan(phi)
     return {
         "exampleDir": HERE, "timeStepFraction": TIME_STEP_FRACTION,
-        "smallestRadius": 0.5 * d * (1 - SIZE_SPREAD), "largestDiameter": d * (1 + SIZE_SPREAD),
+        "smallestRadius": 0.5 * d * (1 - spread), "largestDiameter": d * (1 + spread),
         "particleDensity": args.particle_density,
         "contactNormalStiffness": kn, "contactShearStiffness": kn * args.ball_stiffness_ratio,
         "particleFriction": friction, "wallFriction": args.wall_friction,
         "bondRadiusMultiplier": args.bond_radius_multiplier,
-        "bondNormalStiffness": args.bond_stiffness, "bondShearStiffness": args.bond_stiffness,
-        "soilCohesion": args.soil_cohesion, "soilFrictionAngle": args.soil_friction_angle,
+        "bondNormalStiffness": args.bond_stiffness, "bondShearStiffness": args.bond_shear_stiffness,
+        "bondCohesion": scale * args.soil_cohesion, "soilFrictionAngle": args.soil_friction_angle,
+        "rollingModel": ROLLING_MODELS[args.rolling_friction],
+        "rollingFrictionCoefficient": args.rolling_friction_coefficient,
+        "rollingViscousDamping": args.rolling_viscous_damping, "rollingStiffnessFactor": args.rolling_stiffness_factor,
         "tensileStrengthCommand": tensile, "bondStrengthRule": args.strength_rule,
         "bondStrengthScatterCov": args.strength_scatter_cov, "bondStrengthWeibullModulus": args.strength_weibull_modulus,
         "bondStrengthScatterSeed": args.strength_scatter_seed,
@@ -330,11 +384,11 @@ def shear_specimen(launcher, args, model, scene, specimen, stress):
                      shearPlaneZ=scene["lower_height"], bondGap=args.bond_gap,
                      bondBeforeLoading=int(args.bond_before_loading), loadCheckTime=LOAD_CHECK_TIME,
                      loadTolerance=LOAD_TOLERANCE, loadMaxTime=LOAD_MAX_TIME, shearSpeed=scene["shear_speed"],
-                     shearDistance=scene["shear_distance"], recordDisplacement=RECORD_DISPLACEMENT)
+                     shearDistance=scene["shear_distance"], recordDisplacement=RECORD_DIAMETERS * d)
     screen = run_liggghts(launcher, args.ranks, "shear.in", variables, run_dir)
     loaded = soil_tools.last_match(screen, LOADED_LINE, "'loaded:'", "the screen output of shear.in in " + run_dir)
     table = soil_tools.read_table(os.path.join(run_dir, "shear.dat"))
-    half_width = max(1, int(round(0.5 * SMOOTHING_WINDOW * d / RECORD_DISPLACEMENT)))
+    half_width = max(1, int(round(0.5 * SMOOTHING_WINDOW / RECORD_DIAMETERS)))
     result = analyse_curve(table, area, half_width)
     result.update({"target": stress, "seed": specimen["seed"], "loaded": loaded.group(0),
                    "solid_fraction": specimen["solid"] / (area * table["platenZ_m"][0]),
@@ -516,7 +570,7 @@ def box_size_lines(scene):
     ratio = scene["box_length"] / d
     lines = ["shear box %.0f mm = %.1f particle diameters across (d = %.1f mm, largest %.1f mm), "
              "lower half %.1f diameters high" % (scene["box_length"] * 1e3, ratio, d * 1e3,
-                                                d * (1 + SIZE_SPREAD) * 1e3, scene["lower_height"] / d)]
+                                                d * (1 + scene["size_spread"]) * 1e3, scene["lower_height"] / d)]
     if ratio < MIN_PARTICLES_ACROSS:
         lines.append("WARNING: the shear box is only %.1f particles across (fewer than %d): the walls "
                      "dominate, and c and phi are not those of the bulk soil" % (ratio, MIN_PARTICLES_ACROSS))
@@ -528,8 +582,8 @@ def main(argv=None):
     require_matplotlib()
     launcher = soil_tools.find_tool("launcher", args.launcher)
     started = time.time()
-    scene_name = "small" if args.small else "full"
-    scene = SCENES[scene_name]
+    scene_name = args.scene
+    scene = scene_geometry(args)
     out = os.path.abspath(args.output_dir)
     work = os.path.join(out, "work")
     shutil.rmtree(work, ignore_errors=True)
@@ -562,8 +616,11 @@ def main(argv=None):
     write_tables(out, results, envelope, args, box_ratio)
     header = ["Virtual direct-shear test: %s sample, %d specimens, strength rule %s, bonds %s loading"
               % (scene_name, args.specimens, args.strength_rule, "before" if args.bond_before_loading else "after"),
-              "particle friction %.3f, contact k_n %.0f N/m, bond stiffness %.3g Pa/m, time step %.3g s"
-              % (model["particleFriction"], model["contactNormalStiffness"], args.bond_stiffness, time_step)] + box_lines
+              "particle friction %.3f, rolling friction %s (mu_r %.3g), contact k_n %.0f N/m, bond stiffness "
+              "%.3g / %.3g Pa/m (normal / shear), bond strength scale %.4g, time step %.3g s"
+              % (model["particleFriction"], args.rolling_friction, args.rolling_friction_coefficient,
+                 model["contactNormalStiffness"], args.bond_stiffness, args.bond_shear_stiffness,
+                 args.bond_strength_scale, time_step)] + box_lines
     table = table_text(results, envelope, args, header, time.time() - started)
     with open(os.path.join(out, "direct_shear_table.txt"), "w") as handle:
         handle.write(table)
