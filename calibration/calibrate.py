@@ -180,11 +180,13 @@ def write_outputs(summaries, options):
             runs = stage.get("draught")
             for stiffness in sorted(runs.results) if runs else ():
                 r = runs.results[stiffness]
-                rows.append([summary["soil"], number, runs.variables.get("rollingFrictionCoefficient", ""),
+                rows.append([summary["soil"], number, runs.variables.get("ballFrictionCoefficient", ""),
+                             runs.variables.get("rollingFrictionCoefficient", ""),
                              runs.variables.get("bondStrengthScale", ""), "%.6g" % stiffness,
                              "%.4f" % r["draught_mean_N"], "%.4f" % r["draught_std_N"], "%.4f" % summary["target"],
                              "%.1f" % r["wall_time_s"], int(r["cached"])])
-    write_csv(paths["runs_csv"], ["soil", "round", "rollingFrictionCoefficient", "bondStrengthScale",
+    write_csv(paths["runs_csv"], ["soil", "round", "ballFrictionCoefficient", "rollingFrictionCoefficient",
+                                  "bondStrengthScale",
                                   "ballNormalStiffness_N_m", "draught_mean_N", "draught_std_N", "uee_target_N",
                                   "wall_time_s", "cached"], rows)
     if rows:
@@ -198,7 +200,7 @@ def write_outputs(summaries, options):
                 v = record["variables"]
                 phi, c = record["friction_angle_deg"], record["cohesion_Pa"]
                 shear_rows.append([summary["soil"], number, evaluation, v.get("ballNormalStiffness", ""),
-                                   v.get("rollingFriction", ""), v.get("rollingFrictionCoefficient", ""),
+                                   v.get("ballFrictionCoefficient", ""), v.get("rollingFriction", ""), v.get("rollingFrictionCoefficient", ""),
                                    v.get("bondStrengthScale", ""), "%.3f" % phi["dem"], "%.3f" % phi["ci95_low"],
                                    "%.3f" % phi["ci95_high"], "%.1f" % c["dem"], "%.1f" % c["ci95_low"],
                                    "%.1f" % c["ci95_high"], "%.4f" % record["fit_r_squared_lowest"],
@@ -206,7 +208,8 @@ def write_outputs(summaries, options):
     if shear_rows:
         paths["shear_csv"] = os.path.join(options.output_dir, "calibration_shear_runs.csv")
         paths["envelopes"] = os.path.join(options.output_dir, "shear_envelopes.png")
-        write_csv(paths["shear_csv"], ["soil", "round", "evaluation", "ballNormalStiffness_N_m", "rollingFriction",
+        write_csv(paths["shear_csv"], ["soil", "round", "evaluation", "ballNormalStiffness_N_m",
+                                       "ballFrictionCoefficient", "rollingFriction",
                                        "rollingFrictionCoefficient", "bondStrengthScale", "friction_angle_deg",
                                        "friction_angle_ci95_low", "friction_angle_ci95_high", "cohesion_Pa",
                                        "cohesion_ci95_low", "cohesion_ci95_high", "fit_r_squared_lowest",
@@ -358,12 +361,13 @@ def calibrate_soil(soil, target, options):
                 break
         else:
             if options.stage == "both":
-                summary["outcome"] = "not converged: the shear stage still moved after %d rounds; last K_n* %s" \
-                    % (options.rounds, summary["outcome"])
+                summary["outcome"] = ("not converged by the stopping rule in %d round(s) (no later shear stage "
+                                      "kept its start): K_n* %s" % (options.rounds, summary["outcome"]))
         if shear_gap:
             summary["outcome"] = "not calibrated in full: %s; %s" % (shear_gap, summary["outcome"])
     except (CalibrationError, shear_stage.ShearStageError) as failure:
-        summary["outcome"] = "not calibrated: %s" % failure
+        # One line for the table: a failed run's message carries LIGGGHTS' screen lines.
+        summary["outcome"] = "not calibrated: %s" % " / ".join(str(failure).splitlines())
         summary["stiffness"] = None
         print("%s soil: %s" % (soil, summary["outcome"]))
     summary["calibrated"] = not summary["outcome"].startswith("not") and (options.stage == "shear" or

@@ -37,8 +37,9 @@ def main(runs_csv, output):
             mine = [r for r in rows if r["soil"] == soil and int(r["round"]) == number]
             points = sorted((float(r["ballNormalStiffness_N_m"]), float(r["draught_mean_N"]),
                              float(r["draught_std_N"])) for r in mine)
-            shear = ", mu_r %s, scale %s" % (mine[0]["rollingFrictionCoefficient"], mine[0]["bondStrengthScale"]) \
-                if mine[0]["bondStrengthScale"] else ""
+            shear = "".join(", %s %s" % (name, mine[0][column]) for name, column in (
+                ("mu", "ballFrictionCoefficient"), ("mu_r", "rollingFrictionCoefficient"),
+                ("scale", "bondStrengthScale")) if mine[0][column])
             axis.errorbar([m[0] for m in points], [m[1] for m in points], yerr=[m[2] for m in points],
                           marker="o", capsize=3, label="DEM draught (± std), round %d%s" % (number, shear))
         axis.axhline(target, color="C3", linestyle="--", label="UEE target %.0f N" % target)

@@ -191,30 +191,38 @@ def search_shear(evaluate, targets, start, options, bracket=(-1.0, 1.0), describ
         """The result if (x, s) ends the search, else None."""
         if abs(f) <= options.phi_tolerance and c_ok(c):
             return finish(x, s, f, c, "converged" if count[0] > 1 else "converged at the start", True, True)
-        if a is None and x == end_for(f) and abs(f) > options.phi_tolerance and c_ok(c):
+        if a is None and x == (end_for(f) if nearest is None else nearest) and abs(f) > options.phi_tolerance \
+                and c_ok(c):
             return finish(x, s, f, c, "phi %s %.1f deg at %s (target %.1f deg); c within tolerance"
                           % ("reaches only" if f < 0 else "is still", f + targets["phi"], describe(x),
                              targets["phi"]), False, True)
         return None
 
     a = fa = None  # the other end of phi's bracket, once phi - target has changed sign
+    # Where phi did not change sign at the bracket end: the knob of the nearest phi, kept
+    # from then on (the end, or the start where phi moved the wrong way).
+    nearest = None
     x, s = start
     f, c = run(x, s)
     result = ended(x, s, f, c)
     while result is None and count[0] < options.shear_evaluations:
         s = next_scale(s, c, targets["c"])
-        if abs(f) <= options.phi_tolerance:
+        if nearest is not None:
+            x_new = nearest
+        elif abs(f) <= options.phi_tolerance:
             x_new = x
         elif a is None:
             x_new = end_for(f)
         else:
             x_new = x - f * (x - a) / (f - fa)
         f_new, c = run(x_new, s)
-        if x_new != x:
+        if x_new != x and nearest is None:
             if f * f_new < 0:
                 a, fa = x, f
             elif a is not None:
                 fa *= 0.5  # Illinois: halve the retained end so that it cannot stall
+            else:  # no sign change at the end: phi cannot be reached; keep the nearer
+                nearest = x if abs(f_new) > abs(f) else x_new
         x, f = x_new, f_new
         result = ended(x, s, f, c)
     return result or finish(x, s, f, c, "no convergence in %d direct shears" % options.shear_evaluations, False, False)

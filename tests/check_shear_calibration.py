@@ -4,7 +4,8 @@ inputs it sets.
   search      the friction knob's (friction, mu_r); the search on known
               responses: it reaches both tolerances from a far start, keeps a start that already meets them (one evaluation,
               'moved' false), says which bound phi cannot pass and still brings c
-              within its tolerance there, stops after the evaluations allowed, and
+              within its tolerance there (or at the start, where the bound was
+              further off), stops after the evaluations allowed, and
               limits a step of the strength scale; shear_stage() on a known
               response of the deck overrides (the fine soil: friction lowered);
   scale       bondStrengthScale and --bond-strength-scale multiply the cohesion
@@ -85,6 +86,15 @@ def check_search():
     decktest.require(not above["converged"] and above["usable"] and above["outcome"].startswith("phi is still") and
                      "at mu_r = 0 " in above["outcome"],
                      "phi above the target at mu_r = 0 is said so: %s" % above["outcome"])
+    def backwards(x, scale):  # phi rises as the knob goes down: the fine soil's poured samples
+        return 34.5 - 3.6 * x, 4500.0 * scale
+    fine = shear_stage.search_shear(backwards, {"phi": 25.0, "c": 10000.0}, (0.0, 1.0), search_options(),
+                                    bracket=(-1.0, 1.0))
+    decktest.require(not fine["converged"] and fine["usable"] and fine["knob"] == 0.0 and
+                     fine["outcome"].startswith("phi is still 34.5 deg at knob = 0 ") and
+                     abs(4500.0 * fine["scale"] / 10000 - 1) <= 0.1,
+                     "phi further off at the bracket end: back to the start, nearer, with c within 10%%: %s"
+                     % fine["outcome"])
     slow = Response()
     capped = search(slow, (0.0, 1.0), 2)
     decktest.require(not capped["converged"] and not capped["usable"] and len(slow.calls) == 2 and
