@@ -17,7 +17,6 @@ by its inputs, the decks, the drivers, the build and the number of MPI ranks
 repeated one reproduces its result without running again."""
 import argparse
 import concurrent.futures
-import csv
 import datetime
 import glob
 import hashlib
@@ -161,13 +160,6 @@ def uee_target(soil, options):
     return run_tillage.uee_draughts(uee, classes, given)[options.model]
 
 
-def write_csv(path, header, rows):
-    with open(path, "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(header)
-        writer.writerows(rows)
-
-
 def write_outputs(summaries, options):
     """calibration_runs.csv and its plot; with a shear stage, calibration_shear_runs.csv
     and the envelope plot. Returns the paths written."""
@@ -185,7 +177,7 @@ def write_outputs(summaries, options):
                              runs.variables.get("bondStrengthScale", ""), "%.6g" % stiffness,
                              "%.4f" % r["draught_mean_N"], "%.4f" % r["draught_std_N"], "%.4f" % summary["target"],
                              "%.1f" % r["wall_time_s"], int(r["cached"])])
-    write_csv(paths["runs_csv"], ["soil", "round", "ballFrictionCoefficient", "rollingFrictionCoefficient",
+    soil_tools.write_csv(paths["runs_csv"], ["soil", "round", "ballFrictionCoefficient", "rollingFrictionCoefficient",
                                   "bondStrengthScale",
                                   "ballNormalStiffness_N_m", "draught_mean_N", "draught_std_N", "uee_target_N",
                                   "wall_time_s", "cached"], rows)
@@ -208,7 +200,7 @@ def write_outputs(summaries, options):
     if shear_rows:
         paths["shear_csv"] = os.path.join(options.output_dir, "calibration_shear_runs.csv")
         paths["envelopes"] = os.path.join(options.output_dir, "shear_envelopes.png")
-        write_csv(paths["shear_csv"], ["soil", "round", "evaluation", "ballNormalStiffness_N_m",
+        soil_tools.write_csv(paths["shear_csv"], ["soil", "round", "evaluation", "ballNormalStiffness_N_m",
                                        "ballFrictionCoefficient", "rollingFriction",
                                        "rollingFrictionCoefficient", "bondStrengthScale", "friction_angle_deg",
                                        "friction_angle_ci95_low", "friction_angle_ci95_high", "cohesion_Pa",
@@ -309,8 +301,7 @@ def write_results(summaries, options, paths, wall_time):
 
 def calibrate_soil(soil, target, options):
     """The stages of one soil (options.stage) and their rounds; the summary of RESULTS.md."""
-    summary = {"soil": soil, "target": target, "rounds": [], "stiffness": None, "draught": None,
-               "variables": dict(options.var)}
+    summary = {"soil": soil, "target": target, "rounds": [], "stiffness": None, "draught": None}
     shear_runs = shear_stage.ShearRuns(soil, options) if options.stage != "draught" else None
     variables = dict(options.var)
     stiffness = shear_gap = None
@@ -336,7 +327,6 @@ def calibrate_soil(soil, target, options):
                 # phi out of reach: the draught stage goes on with the best phi and the c found.
                 shear_gap = None if found["converged"] else "shear stage: " + found["outcome"]
                 variables = found["variables"]
-                summary["variables"] = dict(variables)
                 if number > 1 and not found["moved"]:
                     summary["outcome"] = "converged: the shear stage of round %d kept its parameters" % number
                     break
@@ -354,7 +344,6 @@ def calibrate_soil(soil, target, options):
             stiffness, how = find_stiffness(runs, target, options, bracket, points)
             summary.update(stiffness=stiffness, draught=runs.results[stiffness]["draught_mean_N"])
             variables = dict(variables, ballNormalStiffness="%.6e" % stiffness)
-            summary["variables"] = dict(variables)
             summary["outcome"] = "%s (round %d)" % (how, number)
             print("%s soil: K_n* = %.4g N/m (%s; paper: %.0f N/m)" % (soil, stiffness, how, PAPER_STIFFNESS[soil]))
             if options.stage == "draught":
@@ -370,6 +359,7 @@ def calibrate_soil(soil, target, options):
         summary["outcome"] = "not calibrated: %s" % " / ".join(str(failure).splitlines())
         summary["stiffness"] = None
         print("%s soil: %s" % (soil, summary["outcome"]))
+    summary["variables"] = variables  # the last values either stage chose
     summary["calibrated"] = not summary["outcome"].startswith("not") and (options.stage == "shear" or
                                                                           summary["stiffness"] is not None)
     return summary

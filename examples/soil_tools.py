@@ -231,6 +231,14 @@ def read_table(path):
     return {name: [row[k] for row in rows] for k, name in enumerate(header)}
 
 
+def write_csv(path, header, rows):
+    """A CSV file of a header line and rows."""
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        writer.writerows(rows)
+
+
 def read_csv(path):
     """The rows of a CSV file with a header line, as dicts of strings."""
     try:

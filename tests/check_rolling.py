@@ -95,17 +95,13 @@ def check_model(model):
 def check_deck_inputs():
     """The tillage decks' rolling and bond-moment inputs: out-of-range values stop the deck before
     any particle exists, with the input and its range; the driver refuses unknown names."""
-    repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    examples = os.path.join(repo, "examples")
-    deck = os.path.join(examples, "coarse_soil", "soil.in")
+    examples = os.path.join(decktest.ROOT, "examples")
     for name, value, message in (
             ("rollingFrictionCoefficient", "-0.1", "rollingFrictionCoefficient = -0.1 is outside its valid range [0, 1]"),
             ("rollingViscousDamping", "1.5", "rollingViscousDamping = 1.5 is outside its valid range [0, 1]"),
             ("rollingStiffnessFactor", "0.5", "rollingStiffnessFactor = 0.5 is outside its valid range (>= 1)")):
-        proc = subprocess.run([os.environ["SOIL_LAUNCHER"], "-in", deck, "-log", "none", "-var", "examplesDir",
-                               examples, "-var", name, value], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                              encoding="utf-8", errors="replace", timeout=120, cwd=tempfile.gettempdir())
-        decktest.require("ERROR: " + message in proc.stdout, "deck by hand: %s %s stops with '%s'" % (name, value, message))
+        screen = decktest.coarse_deck_screen(name, value, tempfile.gettempdir())
+        decktest.require("ERROR: " + message in screen, "deck by hand: %s %s stops with '%s'" % (name, value, message))
     workdir = tempfile.mkdtemp(prefix="soil-rolling-driver-")
     for name, value, message in (
             ("rollingFriction", "epsd9", "rollingFriction = epsd9 is not a rolling model (valid: none, cdt, epsd, epsd2, epsd3)"),

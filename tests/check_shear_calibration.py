@@ -18,7 +18,6 @@ inputs it sets.
               from the cache; a bad --rolling-max is one line and exit 2."""
 import argparse
 import os
-import subprocess
 import sys
 import tempfile
 
@@ -174,13 +173,8 @@ def check_scale():
     decktest.require(code == 2 and lines[-1] == "run_direct_shear.py: error: --bond-strength-scale 0 is outside "
                                                 "its valid range > 0",
                      "direct shear: --bond-strength-scale 0 refused, exit 2 (%d): %s" % (code, lines[-1]))
-    examples = os.path.join(decktest.ROOT, "examples")
-    proc = subprocess.run([os.environ["SOIL_LAUNCHER"], "-in", os.path.join(examples, "coarse_soil", "soil.in"),
-                           "-log", "none", "-var", "examplesDir", examples, "-var", "bondStrengthScale", "0"],
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8", errors="replace",
-                          timeout=120, cwd=workdir)
     message = "ERROR: bondStrengthScale = 0 is outside its valid range (> 0)"
-    decktest.require(message in proc.stdout, "tillage deck: bondStrengthScale 0 stops with '%s'" % message)
+    decktest.require(message in decktest.coarse_deck_screen("bondStrengthScale", "0", workdir), "tillage deck: bondStrengthScale 0 stops with '%s'" % message)
     decktest.cleanup(workdir)
 
 

@@ -10,6 +10,7 @@ SOIL_OVERLAY, SOIL_BLADE, SOIL_UEE)."""
 import math
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 
@@ -84,6 +85,17 @@ def main(test):
     except (DeckFailure, soil_tools.SoilError) as failure:
         print("FAILED:", failure)
         sys.exit(1)
+
+
+def coarse_deck_screen(name, value, workdir):
+    """The screen output of examples/coarse_soil/soil.in run by hand (the launcher, no
+    log) with one input set: for the decks' own input checks, which stop it early."""
+    examples = os.path.join(ROOT, "examples")
+    proc = subprocess.run([os.environ["SOIL_LAUNCHER"], "-in", os.path.join(examples, "coarse_soil", "soil.in"),
+                           "-log", "none", "-var", "examplesDir", examples, "-var", name, value],
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8", errors="replace",
+                          timeout=120, cwd=workdir)
+    return proc.stdout
 
 
 def cleanup(workdir):

@@ -10,7 +10,6 @@ DEM soil's c and phi are their mean over the specimens with a 95% Student-t
 interval, reported beside the input c and phi as CSV files, a PNG plot and a
 text table. Needs python3-matplotlib. See README.md for every input and output."""
 import argparse
-import csv
 import importlib.util
 import math
 import os
@@ -122,8 +121,10 @@ def parse_arguments(argv):
     scene = SCENES[args.scene]
     args.specimens = scene["specimens"] if args.specimens is None else args.specimens
     args.normal_stresses = args.normal_stresses or scene["normal_stresses"]
-    args.particle_diameter = args.particle_diameter or scene["particle_diameter"]
-    args.bond_shear_stiffness = args.bond_shear_stiffness or args.bond_stiffness
+    if args.particle_diameter is None:
+        args.particle_diameter = scene["particle_diameter"]
+    if args.bond_shear_stiffness is None:
+        args.bond_shear_stiffness = args.bond_stiffness
     for name, value, valid, text in (
             ("--particle-diameter", args.particle_diameter, args.particle_diameter > 0, "> 0 m"),
             ("--particle-size-spread", args.particle_size_spread, 0 <= args.particle_size_spread < 0.5, "[0, 0.5)"),
@@ -501,22 +502,15 @@ def plot(path, results, envelope, args, title):
     plt.close(figure)
 
 
-def write_csv(path, header, rows):
-    with open(path, "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(header)
-        writer.writerows(rows)
-
-
 def write_tables(out, results, envelope, args, box_ratio):
     """The curves, peaks, specimens and envelope CSV files."""
-    write_csv(os.path.join(out, "direct_shear_curves.csv"),
+    soil_tools.write_csv(os.path.join(out, "direct_shear_curves.csv"),
               ["specimen_seed", "target_normal_stress_Pa", "shear_displacement_m", "shear_stress_Pa",
                "shear_stress_smoothed_Pa", "normal_stress_Pa", "platen_z_m", "bonds_intact", "bonds_broken"],
               [[r["seed"], r["target"], r["displacement"][k], r["shear"][k], r["smoothed"][k], r["normal"][k],
                 r["platen_z"][k], int(r["intact"][k]), int(r["broken"][k])]
                for r in results for k in range(len(r["displacement"]))])
-    write_csv(os.path.join(out, "direct_shear_peaks.csv"),
+    soil_tools.write_csv(os.path.join(out, "direct_shear_peaks.csv"),
               ["specimen_seed", "target_normal_stress_Pa", "normal_stress_at_peak_Pa", "peak_shear_stress_Pa",
                "displacement_at_peak_m", "peak_at_end_of_travel", "solid_fraction", "bonds_created",
                "bonds_broken_at_peak", "bonds_broken_at_end", "broken_tension", "broken_shear", "broken_bending",
@@ -524,11 +518,11 @@ def write_tables(out, results, envelope, args, box_ratio):
               [[r["seed"], r["target"], r["peak_normal"], r["peak_shear"], r["peak_displacement"],
                 int(r["peak_at_end"]), r["solid_fraction"], r["created"], int(r["broken"][r["peak_index"]]),
                 int(r["broken"][-1])] + r["modes"] for r in results])
-    write_csv(os.path.join(out, "direct_shear_specimens.csv"),
+    soil_tools.write_csv(os.path.join(out, "direct_shear_specimens.csv"),
               ["specimen_seed", "particles", "cohesion_Pa", "friction_angle_deg", "fit_r_squared"],
               [[f["seed"], f["count"], f["cohesion"], f["friction_angle"], f["r_squared"]] for f in envelope["fits"]])
     c, phi = envelope["cohesion"], envelope["friction_angle"]
-    write_csv(os.path.join(out, "direct_shear_envelope.csv"),
+    soil_tools.write_csv(os.path.join(out, "direct_shear_envelope.csv"),
               ["quantity", "unit", "input", "dem", "ci95_low", "ci95_high", "std_over_specimens"],
               [["cohesion", "Pa", args.soil_cohesion, c["mean"], c["low"], c["high"], c["std"]],
                ["friction_angle", "deg", args.soil_friction_angle, phi["mean"], phi["low"], phi["high"], phi["std"]],
