@@ -212,16 +212,7 @@ def write_outputs(summaries, options):
 
 
 def machine_description():
-    model = "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as handle:
-            for line in handle:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    return "%s, %d cores, %s" % (model, os.cpu_count(), platform.platform())
+    return "%s, %d cores, %s" % (soil_tools.cpu_model(), os.cpu_count(), platform.platform())
 
 
 def micro_parameters(summary, options):
@@ -233,8 +224,6 @@ def micro_parameters(summary, options):
     phi = float(value("soilFrictionAngle"))
     friction = shear_stage.particle_friction(classes, given)
     cohesion = float(value("soilCohesion")) * float(value("bondStrengthScale"))
-    rule = value("bondStrengthRule")
-    tensile = cohesion if rule == "cohesion" else cohesion / math.tan(math.radians(phi))
     rolling = value("rollingFriction")
     stiffness = summary["stiffness"]
     return [("K_n, ball normal stiffness (N/m)", "%.4g" % stiffness if stiffness else "– (%s)" % value("ballNormalStiffness")),
@@ -243,9 +232,10 @@ def micro_parameters(summary, options):
              if rolling != "none" else "none"),
             ("bond normal / shear stiffness (Pa/m)", "%s / %s" % (value("bondNormalStiffness"), value("bondShearStiffness"))),
             ("bond radius multiplier (-)", value("bondRadiusMultiplier")),
-            ("bond strength rule", rule), ("bond strength scale (-)", value("bondStrengthScale")),
-            ("bond cohesion c x scale (Pa)", "%.0f" % cohesion),
-            ("bond tensile strength (Pa)", "%.0f" % tensile),
+            # The strengths themselves are the model's: the rule makes them from c x scale and phi.
+            ("bond strength rule (src_extension/README.md)", value("bondStrengthRule")),
+            ("bond strength scale (-)", value("bondStrengthScale")),
+            ("bond cohesion c x scale (Pa)", "%.0f" % cohesion), ("bond friction angle phi (deg)", "%g" % phi),
             ("local damping (-)", value("localDamping"))]
 
 
@@ -299,6 +289,39 @@ def write_results(summaries, options, paths, wall_time):
         handle.write("\n".join(lines))
 
 
+def shear_round(soil, number, shear_runs, variables, start, summary, stage, options):
+    """The shear stage of round `number`, recorded in stage and summary."""
+    first = len(shear_runs.history)
+    found = shear_stage.shear_stage(shear_runs, variables, options, start)
+    stage["shear_records"] = shear_runs.history[first:]
+    summary.setdefault("shear_before", stage["shear_records"][0])
+    summary.update(shear_after=stage["shear_records"][-1], shear_targets=found["targets"],
+                   shear_outcome="%s (round %d)" % (found["outcome"], number))
+    print("%s soil, round %d: shear stage %s: %s, strength scale %.4g"
+          % (soil, number, found["outcome"], found["settings"], found["scale"]), flush=True)
+    if not found["usable"]:
+        raise CalibrationError("shear stage: %s" % found["outcome"])
+    return found
+
+
+def draught_round(soil, number, target, variables, stiffness, summary, stage, options):
+    """The K_n stage of round `number` from the last K_n* (None: the first round);
+    returns the new K_n*."""
+    draught_variables = {k: v for k, v in variables.items() if k != "ballNormalStiffness"}
+    runs = DraughtRuns(soil, options, draught_variables)
+    stage["draught"] = runs
+    print("%s soil, round %d: UEE %s-tool draught target %.2f N" % (soil, number, options.model, target), flush=True)
+    if stiffness is None:
+        bracket, points = options.bracket, options.bracket_points
+    else:  # later rounds: around the last K_n*
+        bracket, points = (stiffness / options.round_bracket, stiffness * options.round_bracket), 2
+    stiffness, how = find_stiffness(runs, target, options, bracket, points)
+    summary.update(stiffness=stiffness, draught=runs.results[stiffness]["draught_mean_N"])
+    summary["outcome"] = "%s (round %d)" % (how, number)
+    print("%s soil: K_n* = %.4g N/m (%s; paper: %.0f N/m)" % (soil, stiffness, how, PAPER_STIFFNESS[soil]))
+    return stiffness
+
+
 def calibrate_soil(soil, target, options):
     """The stages of one soil (options.stage) and their rounds; the summary of RESULTS.md."""
     summary = {"soil": soil, "target": target, "rounds": [], "stiffness": None, "draught": None}
@@ -313,17 +336,8 @@ def calibrate_soil(soil, target, options):
             stage = {}
             summary["rounds"].append(stage)
             if shear_runs:
-                first = len(shear_runs.history)
-                found = shear_stage.shear_stage(shear_runs, variables, options, start)
+                found = shear_round(soil, number, shear_runs, variables, start, summary, stage, options)
                 start = (found["knob"], found["scale"])
-                stage["shear_records"] = shear_runs.history[first:]
-                summary.setdefault("shear_before", stage["shear_records"][0])
-                summary.update(shear_after=stage["shear_records"][-1], shear_targets=found["targets"],
-                               shear_outcome="%s (round %d)" % (found["outcome"], number))
-                print("%s soil, round %d: shear stage %s: %s, strength scale %.4g"
-                      % (soil, number, found["outcome"], found["settings"], found["scale"]), flush=True)
-                if not found["usable"]:
-                    raise CalibrationError("shear stage: %s" % found["outcome"])
                 # phi out of reach: the draught stage goes on with the best phi and the c found.
                 shear_gap = None if found["converged"] else "shear stage: " + found["outcome"]
                 variables = found["variables"]
@@ -333,19 +347,8 @@ def calibrate_soil(soil, target, options):
             if options.stage == "shear":
                 summary["outcome"] = "shear stage only"
                 break
-            draught_variables = {k: v for k, v in variables.items() if k != "ballNormalStiffness"}
-            runs = DraughtRuns(soil, options, draught_variables)
-            stage["draught"] = runs
-            print("%s soil, round %d: UEE %s-tool draught target %.2f N" % (soil, number, options.model, target), flush=True)
-            if stiffness is None:
-                bracket, points = options.bracket, options.bracket_points
-            else:  # later rounds: around the last K_n*
-                bracket, points = (stiffness / options.round_bracket, stiffness * options.round_bracket), 2
-            stiffness, how = find_stiffness(runs, target, options, bracket, points)
-            summary.update(stiffness=stiffness, draught=runs.results[stiffness]["draught_mean_N"])
+            stiffness = draught_round(soil, number, target, variables, stiffness, summary, stage, options)
             variables = dict(variables, ballNormalStiffness="%.6e" % stiffness)
-            summary["outcome"] = "%s (round %d)" % (how, number)
-            print("%s soil: K_n* = %.4g N/m (%s; paper: %.0f N/m)" % (soil, stiffness, how, PAPER_STIFFNESS[soil]))
             if options.stage == "draught":
                 break
         else:

@@ -156,6 +156,66 @@ def next_scale(scale, cohesion, target):
     return scale * min(SCALE_STEP_LIMIT, max(1 / SCALE_STEP_LIMIT, ratio))
 
 
+class ShearSearch:
+    """The state of search_shear: the evaluations made, phi's bracket once phi - target
+    has changed sign (a, fa), and the knob of the nearest phi where it did not change
+    sign at the bracket end (the end, or the start where phi moved the wrong way),
+    kept from then on."""
+
+    def __init__(self, evaluate, targets, options, bracket, describe):
+        self.evaluate, self.targets, self.options = evaluate, targets, options
+        self.low, self.high = bracket
+        self.describe = describe
+        self.count = 0
+        self.a = self.fa = None
+        self.nearest = None
+
+    def run(self, x, s):
+        """phi - phi_target and c at knob x and strength scale s."""
+        self.count += 1
+        phi, c = self.evaluate(x, s)
+        return phi - self.targets["phi"], c
+
+    def end_for(self, f):
+        return self.high if f < 0 else self.low
+
+    def finish(self, x, s, f, c, outcome, converged, usable):
+        return {"knob": x, "scale": s, "phi": f + self.targets["phi"], "c": c, "outcome": outcome,
+                "converged": converged, "usable": usable, "moved": self.count > 1}
+
+    def ended(self, x, s, f, c):
+        """The result if (x, s) ends the search, else None."""
+        phi_ok = abs(f) <= self.options.phi_tolerance
+        c_ok = abs(c / self.targets["c"] - 1) <= self.options.cohesion_tolerance
+        if phi_ok and c_ok:
+            return self.finish(x, s, f, c, "converged" if self.count > 1 else "converged at the start", True, True)
+        at_end = x == (self.end_for(f) if self.nearest is None else self.nearest)
+        if self.a is None and at_end and not phi_ok and c_ok:
+            return self.finish(x, s, f, c, "phi %s %.1f deg at %s (target %.1f deg); c within tolerance"
+                               % ("reaches only" if f < 0 else "is still", f + self.targets["phi"],
+                                  self.describe(x), self.targets["phi"]), False, True)
+        return None
+
+    def next_knob(self, x, f):
+        if self.nearest is not None:
+            return self.nearest
+        if abs(f) <= self.options.phi_tolerance:
+            return x
+        if self.a is None:
+            return self.end_for(f)
+        return x - f * (x - self.a) / (f - self.fa)
+
+    def update_bracket(self, x, f, x_new, f_new):
+        if x_new == x or self.nearest is not None:
+            return
+        if f * f_new < 0:
+            self.a, self.fa = x, f
+        elif self.a is not None:
+            self.fa *= 0.5  # Illinois: halve the retained end so that it cannot stall
+        else:  # no sign change at the end: phi cannot be reached; keep the nearer
+            self.nearest = x if abs(f_new) > abs(f) else x_new
+
+
 def search_shear(evaluate, targets, start, options, bracket=(-1.0, 1.0), describe="knob = %g".__mod__):
     """The friction knob x on `bracket` for phi (phi rises with x), the strength scale
     for c (next_scale), both updated after every evaluation, from start = (x, scale);
@@ -169,63 +229,19 @@ def search_shear(evaluate, targets, start, options, bracket=(-1.0, 1.0), describ
     - options.shear_evaluations are spent.
     describe(x) names x in the messages. Returns {"knob", "scale", "phi", "c",
     "outcome", "converged", "usable", "moved"}."""
-    low, high = bracket
-    count = [0]
-
-    def run(x, s):
-        count[0] += 1
-        phi, c = evaluate(x, s)
-        return phi - targets["phi"], c
-
-    def c_ok(c):
-        return abs(c / targets["c"] - 1) <= options.cohesion_tolerance
-
-    def end_for(f):
-        return high if f < 0 else low
-
-    def finish(x, s, f, c, outcome, converged, usable):
-        return {"knob": x, "scale": s, "phi": f + targets["phi"], "c": c, "outcome": outcome,
-                "converged": converged, "usable": usable, "moved": count[0] > 1}
-
-    def ended(x, s, f, c):
-        """The result if (x, s) ends the search, else None."""
-        if abs(f) <= options.phi_tolerance and c_ok(c):
-            return finish(x, s, f, c, "converged" if count[0] > 1 else "converged at the start", True, True)
-        if a is None and x == (end_for(f) if nearest is None else nearest) and abs(f) > options.phi_tolerance \
-                and c_ok(c):
-            return finish(x, s, f, c, "phi %s %.1f deg at %s (target %.1f deg); c within tolerance"
-                          % ("reaches only" if f < 0 else "is still", f + targets["phi"], describe(x),
-                             targets["phi"]), False, True)
-        return None
-
-    a = fa = None  # the other end of phi's bracket, once phi - target has changed sign
-    # Where phi did not change sign at the bracket end: the knob of the nearest phi, kept
-    # from then on (the end, or the start where phi moved the wrong way).
-    nearest = None
+    search = ShearSearch(evaluate, targets, options, bracket, describe)
     x, s = start
-    f, c = run(x, s)
-    result = ended(x, s, f, c)
-    while result is None and count[0] < options.shear_evaluations:
+    f, c = search.run(x, s)
+    result = search.ended(x, s, f, c)
+    while result is None and search.count < options.shear_evaluations:
         s = next_scale(s, c, targets["c"])
-        if nearest is not None:
-            x_new = nearest
-        elif abs(f) <= options.phi_tolerance:
-            x_new = x
-        elif a is None:
-            x_new = end_for(f)
-        else:
-            x_new = x - f * (x - a) / (f - fa)
-        f_new, c = run(x_new, s)
-        if x_new != x and nearest is None:
-            if f * f_new < 0:
-                a, fa = x, f
-            elif a is not None:
-                fa *= 0.5  # Illinois: halve the retained end so that it cannot stall
-            else:  # no sign change at the end: phi cannot be reached; keep the nearer
-                nearest = x if abs(f_new) > abs(f) else x_new
+        x_new = search.next_knob(x, f)
+        f_new, c = search.run(x_new, s)
+        search.update_bracket(x, f, x_new, f_new)
         x, f = x_new, f_new
-        result = ended(x, s, f, c)
-    return result or finish(x, s, f, c, "no convergence in %d direct shears" % options.shear_evaluations, False, False)
+        result = search.ended(x, s, f, c)
+    return result or search.finish(x, s, f, c, "no convergence in %d direct shears" % options.shear_evaluations,
+                                   False, False)
 
 
 def friction_settings(knob, base_friction, options):

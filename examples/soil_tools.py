@@ -275,6 +275,15 @@ def file_digest(paths):
     return digest.hexdigest()
 
 
+def cpu_model():
+    """The processor's name from /proc/cpuinfo, for the reports' machine lines."""
+    try:
+        with open("/proc/cpuinfo") as handle:
+            return next(line.split(":", 1)[1].strip() for line in handle if line.startswith("model name"))
+    except (OSError, StopIteration):
+        return "unknown CPU"
+
+
 def build_digest(launcher):
     """sha256 over the launcher and the libraries it loads (linked_libraries): a new
     build, or a new LIGGGHTS, is a new digest."""

@@ -62,62 +62,71 @@ TIME_STEP_LINE = re.compile(r"^time step (\S+) s = (\S+) x the critical step (\S
 LOADED_LINE = re.compile(r"^loaded: platen force (\S+) N \(target (\S+) N\), platen at (\S+) m")
 
 
-def parse_arguments(argv):
+def argument_parser():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--ranks", type=int, default=2, help="MPI ranks per LIGGGHTS run")
-    parser.add_argument("--launcher", help="liggghts-soil (default: $SOIL_LAUNCHER, PATH, "
-                        "<repo>/build/liggghts-soil)")
-    parser.add_argument("--output-dir", default="direct_shear_output", help="results directory")
-    parser.add_argument("--scene", choices=sorted(SCENES), default="full",
-                        help="sample: full (default), small (pipeline check) or tillage (the calibration's)")
-    parser.add_argument("--particle-diameter", type=float,
+    run = parser.add_argument_group("runs and specimens")
+    run.add_argument("--ranks", type=int, default=2, help="MPI ranks per LIGGGHTS run")
+    run.add_argument("--launcher", help="liggghts-soil (default: $SOIL_LAUNCHER, PATH, "
+                     "<repo>/build/liggghts-soil)")
+    run.add_argument("--output-dir", default="direct_shear_output", help="results directory")
+    run.add_argument("--scene", choices=sorted(SCENES), default="full",
+                     help="sample: full (default), small (pipeline check) or tillage (the calibration's)")
+    run.add_argument("--specimens", type=int,
+                     help="specimens, seeds --seed, --seed + 1, ... (>= 2; default per scene)")
+    run.add_argument("--seed", type=int, default=20120117, help="particle layout seed of the first specimen")
+    run.add_argument("--normal-stresses", type=float, nargs="+",
+                     help="platen normal stresses (Pa); default per scene")
+    run.add_argument("--bond-before-loading", action="store_true",
+                     help="bond the settled sample, then load it (default: load, then bond)")
+    sample = parser.add_argument_group("sample")
+    sample.add_argument("--particle-diameter", type=float,
                         help="median particle diameter d (m); the box scales with it (default per scene)")
-    parser.add_argument("--particle-size-spread", type=float, default=0.2,
+    sample.add_argument("--particle-size-spread", type=float, default=0.2,
                         help="s: diameters in d (1 +- s), in [0, 0.5) (-)")
-    parser.add_argument("--size-distribution", choices=("uniform", "three_sizes"), default="uniform",
+    sample.add_argument("--size-distribution", choices=("uniform", "three_sizes"), default="uniform",
                         help="uniform in d (1 +- s), or equal numbers of d (1 - s), d, d (1 + s) as the tillage bin")
-    parser.add_argument("--specimens", type=int,
-                        help="specimens, seeds --seed, --seed + 1, ... (>= 2; default per scene)")
-    parser.add_argument("--soil-cohesion", type=float, default=2000.0, help="c (Pa)")
-    parser.add_argument("--soil-friction-angle", type=float, default=35.0, help="phi (degrees)")
-    parser.add_argument("--soil-tensile-strength", type=float,
-                        help="bond tensile strength overriding c cot(phi) (Pa)")
-    parser.add_argument("--bond-strength-scale", type=float, default=1.0,
-                        help="multiplies the cohesion and tensile strength the bond strengths come from (> 0, -)")
-    parser.add_argument("--strength-rule", default="tension_cutoff",
-                        help="bondStrengthRule of examples/common/strength_rule.in")
-    parser.add_argument("--strength-scatter-cov", type=float, default=0.0,
-                        help="per-bond strength scatter, normal with this coefficient of variation (0: none)")
-    parser.add_argument("--strength-weibull-modulus", type=float, default=0.0,
-                        help="per-bond strength scatter, Weibull with this modulus (0: none)")
-    parser.add_argument("--strength-scatter-seed", type=int, default=1, help="seed of the per-bond factors")
-    parser.add_argument("--normal-stresses", type=float, nargs="+",
-                        help="platen normal stresses (Pa); default per scene")
-    parser.add_argument("--bond-before-loading", action="store_true",
-                        help="bond the settled sample, then load it (default: load, then bond)")
-    parser.add_argument("--ball-normal-stiffness", type=float, default=6000.0,
-                        help="PFC ball normal stiffness K_n (N/m); contact k_n = K_n/2")
-    parser.add_argument("--ball-stiffness-ratio", type=float, default=1.0, help="K_s/K_n (-)")
-    parser.add_argument("--particle-friction", type=float,
-                        help="particle-particle friction coefficient (-); default tan(phi)")
-    parser.add_argument("--wall-friction", type=float, default=0.0,
-                        help="particle-box and particle-platen friction coefficient (-)")
-    parser.add_argument("--bond-stiffness", type=float, default=1e7,
-                        help="bond normal stiffness (Pa/m)")
-    parser.add_argument("--bond-shear-stiffness", type=float, help="bond shear stiffness (Pa/m); default --bond-stiffness")
-    parser.add_argument("--rolling-friction", choices=sorted(ROLLING_MODELS), default="none",
-                        help="rolling resistance of particle contacts (LIGGGHTS rolling_friction)")
-    parser.add_argument("--rolling-friction-coefficient", type=float, default=0.1,
-                        help="mu_r, in [0, 1] (-)")
-    parser.add_argument("--rolling-viscous-damping", type=float, default=0.3, help="eta_r of epsd, epsd3, in [0, 1] (-)")
-    parser.add_argument("--rolling-stiffness-factor", type=float, default=2.25, help="epsd3 rolling spring factor, >= 1 (-)")
-    parser.add_argument("--bond-radius-multiplier", type=float, default=1.0, help="R_m (-)")
-    parser.add_argument("--bond-gap", type=float, default=0.05,
-                        help="pairs closer than (1+G)(r_i+r_j) are bonded (-)")
-    parser.add_argument("--particle-density", type=float, default=2650.0, help="(kg/m^3)")
-    parser.add_argument("--local-damping", type=float, default=0.7, help="PFC local damping (-)")
-    parser.add_argument("--seed", type=int, default=20120117, help="particle layout seed of the first specimen")
-    args = parser.parse_args(argv)
+    sample.add_argument("--particle-density", type=float, default=2650.0, help="(kg/m^3)")
+    sample.add_argument("--local-damping", type=float, default=0.7, help="PFC local damping (-)")
+    bonds = parser.add_argument_group("bonds (strengths from c and phi of the soil)")
+    bonds.add_argument("--soil-cohesion", type=float, default=2000.0, help="c (Pa)")
+    bonds.add_argument("--soil-friction-angle", type=float, default=35.0, help="phi (degrees)")
+    bonds.add_argument("--soil-tensile-strength", type=float,
+                       help="bond tensile strength overriding c cot(phi) (Pa)")
+    bonds.add_argument("--bond-strength-scale", type=float, default=1.0,
+                       help="multiplies the cohesion and tensile strength the bond strengths come from (> 0, -)")
+    bonds.add_argument("--strength-rule", default="tension_cutoff",
+                       help="bondStrengthRule of examples/common/strength_rule.in")
+    bonds.add_argument("--strength-scatter-cov", type=float, default=0.0,
+                       help="per-bond strength scatter, normal with this coefficient of variation (0: none)")
+    bonds.add_argument("--strength-weibull-modulus", type=float, default=0.0,
+                       help="per-bond strength scatter, Weibull with this modulus (0: none)")
+    bonds.add_argument("--strength-scatter-seed", type=int, default=1, help="seed of the per-bond factors")
+    bonds.add_argument("--bond-stiffness", type=float, default=1e7,
+                       help="bond normal stiffness (Pa/m)")
+    bonds.add_argument("--bond-shear-stiffness", type=float, help="bond shear stiffness (Pa/m); default --bond-stiffness")
+    bonds.add_argument("--bond-radius-multiplier", type=float, default=1.0, help="R_m (-)")
+    bonds.add_argument("--bond-gap", type=float, default=0.05,
+                       help="pairs closer than (1+G)(r_i+r_j) are bonded (-)")
+    contacts = parser.add_argument_group("particle contacts")
+    contacts.add_argument("--ball-normal-stiffness", type=float, default=6000.0,
+                          help="PFC ball normal stiffness K_n (N/m); contact k_n = K_n/2")
+    contacts.add_argument("--ball-stiffness-ratio", type=float, default=1.0, help="K_s/K_n (-)")
+    contacts.add_argument("--particle-friction", type=float,
+                          help="particle-particle friction coefficient (-); default tan(phi)")
+    contacts.add_argument("--wall-friction", type=float, default=0.0,
+                          help="particle-box and particle-platen friction coefficient (-)")
+    contacts.add_argument("--rolling-friction", choices=sorted(ROLLING_MODELS), default="none",
+                          help="rolling resistance of particle contacts (LIGGGHTS rolling_friction)")
+    contacts.add_argument("--rolling-friction-coefficient", type=float, default=0.1,
+                          help="mu_r, in [0, 1] (-)")
+    contacts.add_argument("--rolling-viscous-damping", type=float, default=0.3, help="eta_r of epsd, epsd3, in [0, 1] (-)")
+    contacts.add_argument("--rolling-stiffness-factor", type=float, default=2.25, help="epsd3 rolling spring factor, >= 1 (-)")
+    return parser
+
+
+def parse_arguments(argv):
+    """The options, with each scene's defaults filled in and every range checked."""
+    args = argument_parser().parse_args(argv)
     scene = SCENES[args.scene]
     args.specimens = scene["specimens"] if args.specimens is None else args.specimens
     args.normal_stresses = args.normal_stresses or scene["normal_stresses"]
