@@ -75,6 +75,8 @@ def direct_shear_arguments(soil, variables, options):
         "--bond-shear-stiffness", repr(number("bondShearStiffness")),
         "--bond-radius-multiplier", repr(number("bondRadiusMultiplier")),
         "--bond-gap", repr(number("bondGap")),
+        "--bond-bending", text("bondBending"), "--bond-twisting", text("bondTwisting"),
+        "--bond-break-at-reach", text("bondBreakAtReach"),
         "--rolling-friction", text("rollingFriction"),
         "--rolling-friction-coefficient", repr(number("rollingFrictionCoefficient")),
         "--rolling-viscous-damping", repr(number("rollingViscousDamping")),

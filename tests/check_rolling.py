@@ -106,7 +106,8 @@ def check_deck_inputs():
     for name, value, message in (
             ("rollingFriction", "epsd9", "rollingFriction = epsd9 is not a rolling model (valid: none, cdt, epsd, epsd2, epsd3)"),
             ("bondBending", "yes", "bondBending = yes is not on or off"),
-            ("bondTwisting", "1", "bondTwisting = 1 is not on or off")):
+            ("bondTwisting", "1", "bondTwisting = 1 is not on or off"),
+            ("bondBreakAtReach", "maybe", "bondBreakAtReach = maybe is not on or off")):
         proc = subprocess.run([sys.executable, os.path.join(examples, "run_tillage.py"), "--soil", "coarse",
                                "--reduced", "--var", name, value, "--output-dir", os.path.join(workdir, "out"),
                                "--cache-dir", os.path.join(workdir, "bins")], stdout=subprocess.PIPE,

@@ -107,6 +107,10 @@ def argument_parser():
     bonds.add_argument("--bond-radius-multiplier", type=float, default=1.0, help="R_m (-)")
     bonds.add_argument("--bond-gap", type=float, default=0.05,
                        help="pairs closer than (1+G)(r_i+r_j) are bonded (-)")
+    for name, what in (("bending", "bonds carry bending moment"), ("twisting", "bonds carry twisting moment"),
+                       ("break-at-reach", "a bond stretched to the edge of its neighbour reach breaks as mode reach"
+                                          " (off: stops the run)")):
+        bonds.add_argument("--bond-" + name, choices=("on", "off"), default="on", help="%s (default on)" % what)
     contacts = parser.add_argument_group("particle contacts")
     contacts.add_argument("--ball-normal-stiffness", type=float, default=6000.0,
                           help="PFC ball normal stiffness K_n (N/m); contact k_n = K_n/2")
@@ -325,6 +329,8 @@ def model_inputs(args, scene, work):
         "tensileStrengthCommand": tensile, "bondStrengthRule": args.strength_rule,
         "bondStrengthScatterCov": args.strength_scatter_cov, "bondStrengthWeibullModulus": args.strength_weibull_modulus,
         "bondStrengthScatterSeed": args.strength_scatter_seed,
+        "bondBending": args.bond_bending, "bondTwisting": args.bond_twisting,
+        "bondBreakAtReach": args.bond_break_at_reach,
         "localDamping": args.local_damping, "gravity": 9.81, "particleDiameter": d,
         "lowerBoxFile": os.path.join(work, "lower_box.stl"), "upperBoxFile": os.path.join(work, "upper_box.stl"),
     }
