@@ -147,6 +147,13 @@ def check_stage_overrides():
     decktest.require(runs.seen[0] == {"ballNormalStiffness": "2e4", "bondStrengthScale": "1"} and
                      runs.seen[1]["ballFrictionCoefficient"] == "0.1",
                      "the first direct shear is the deck's, the second at --friction-min: %s" % runs.seen[:2])
+    arguments = shear_stage.direct_shear_arguments("coarse", {"bondBending": "off", "bondBreakAtReach": "off"},
+                                                   argparse.Namespace(ranks=1, reduced=False, shear_scene="tillage",
+                                                                      shear_specimens=2))
+    switches = {name: arguments[arguments.index(name) + 1]
+                for name in ("--bond-bending", "--bond-twisting", "--bond-break-at-reach")}
+    decktest.require(switches == {"--bond-bending": "off", "--bond-twisting": "on", "--bond-break-at-reach": "off"},
+                     "the direct shear gets the deck's bond switches: %s" % switches)
 
 
 def direct_shear(workdir, name, *extra):

@@ -15,6 +15,7 @@ import csv
 import json
 import os
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -224,6 +225,7 @@ def main(argv=None):
         writer.writeheader()
         writer.writerows(rows)
     print("table written to %s" % args.csv)
+    shutil.rmtree(workdir, ignore_errors=True)  # the runs' own files: the CSV holds what they measured
     return 0
 
 
