@@ -89,8 +89,8 @@ def study_plan(soil, quick):
              knob("timeStepFraction", 0.3), size(0.8), knob("timeStepFraction", 0.2), size(2.0 / 3.0),
              knob("binLength", 0.7), knob("binLength", 1.0), knob("binWidth", 0.45), knob("binWidth", 0.8),
              knob("settleKineticEnergyRatio", 1e-3), knob("settleKineticEnergyRatio", 1e-5),
-             knob("bondGap", 0.02), knob("bondGap", 0.1), size(4.0 / 7.0), knob("timeStepFraction", 0.1),
-             size(0.5)])
+             knob("bondGap", 0.02), knob("bondGap", 0.1), size(4.0 / 7.0), size(0.5),
+             knob("timeStepFraction", 0.1)])
 
 
 # ----------------------------------------------------------------------------- running
