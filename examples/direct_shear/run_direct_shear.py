@@ -87,7 +87,12 @@ def argument_parser():
                         help="uniform in d (1 +- s), or equal numbers of d (1 - s), d, d (1 + s) as the tillage bin")
     sample.add_argument("--particle-density", type=float, default=2650.0, help="(kg/m^3)")
     sample.add_argument("--local-damping", type=float, default=0.7, help="PFC local damping (-)")
-    bonds = parser.add_argument_group("bonds (strengths from c and phi of the soil)")
+    add_bond_options(parser.add_argument_group("bonds (strengths from c and phi of the soil)"))
+    add_contact_options(parser.add_argument_group("particle contacts"))
+    return parser
+
+
+def add_bond_options(bonds):
     bonds.add_argument("--soil-cohesion", type=float, default=2000.0, help="c (Pa)")
     bonds.add_argument("--soil-friction-angle", type=float, default=35.0, help="phi (degrees)")
     bonds.add_argument("--soil-tensile-strength", type=float,
@@ -111,7 +116,9 @@ def argument_parser():
                        ("break-at-reach", "a bond stretched to the edge of its neighbour reach breaks as mode reach"
                                           " (off: stops the run)")):
         bonds.add_argument("--bond-" + name, choices=("on", "off"), default="on", help="%s (default on)" % what)
-    contacts = parser.add_argument_group("particle contacts")
+
+
+def add_contact_options(contacts):
     contacts.add_argument("--ball-normal-stiffness", type=float, default=6000.0,
                           help="PFC ball normal stiffness K_n (N/m); contact k_n = K_n/2")
     contacts.add_argument("--ball-stiffness-ratio", type=float, default=1.0, help="K_s/K_n (-)")
@@ -125,7 +132,6 @@ def argument_parser():
                           help="mu_r, in [0, 1] (-)")
     contacts.add_argument("--rolling-viscous-damping", type=float, default=0.3, help="eta_r of epsd, epsd3, in [0, 1] (-)")
     contacts.add_argument("--rolling-stiffness-factor", type=float, default=2.25, help="epsd3 rolling spring factor, >= 1 (-)")
-    return parser
 
 
 def parse_arguments(argv):
