@@ -328,6 +328,7 @@ def calibrate_soil(soil, target, options):
     shear_runs = shear_stage.ShearRuns(soil, options) if options.stage != "draught" else None
     variables = dict(options.var)
     stiffness = shear_gap = None
+    complete = None  # the last round whose draught stage ended: (round, K_n*, draught, its values)
     start = (0.0, 1.0)  # the shear stage's friction knob and strength scale: the deck's values
     try:
         if isinstance(target, str):
@@ -349,6 +350,7 @@ def calibrate_soil(soil, target, options):
                 break
             stiffness = draught_round(soil, number, target, variables, stiffness, summary, stage, options)
             variables = dict(variables, ballNormalStiffness="%.6e" % stiffness)
+            complete = (number, stiffness, summary["draught"], variables)
             if options.stage == "draught":
                 break
         else:
@@ -360,7 +362,10 @@ def calibrate_soil(soil, target, options):
     except (CalibrationError, shear_stage.ShearStageError) as failure:
         # One line for the table: a failed run's message carries LIGGGHTS' screen lines.
         summary["outcome"] = "not calibrated: %s" % " / ".join(str(failure).splitlines())
-        summary["stiffness"] = None
+        summary["stiffness"] = summary["draught"] = None
+        if complete:  # what the last whole round found, with the values it was found with
+            number, summary["stiffness"], summary["draught"], variables = complete
+            summary["outcome"] += "; K_n* and the values shown are round %d's" % number
         print("%s soil: %s" % (soil, summary["outcome"]))
     summary["variables"] = variables  # the last values either stage chose
     summary["calibrated"] = not summary["outcome"].startswith("not") and (options.stage == "shear" or

@@ -151,6 +151,13 @@ def within(phi, cohesion, targets, options):
             abs(cohesion / targets["c"] - 1) <= options.cohesion_tolerance)
 
 
+def same_result(first, second):
+    """(phi - target, c) pairs equal to 1e-9 of c: a change of the strength scale that
+    moved nothing (the direct shear is deterministic, so an unbroken bond set gives the
+    same peaks to the last digit)."""
+    return all(abs(a - b) <= 1e-9 * max(abs(first[1]), 1.0) for a, b in zip(first, second))
+
+
 def next_scale(scale, cohesion, target):
     """c is close to proportional to the bond strengths: scale by target/c, at most
     SCALE_STEP_LIMIT either way (and up by that much where the fit gave c <= 0)."""
@@ -228,6 +235,7 @@ def search_shear(evaluate, targets, start, options, bracket=(-1.0, 1.0), describ
       options.cohesion_tolerance (relative): converged;
     - phi is still off at that bracket end and c within its tolerance: phi cannot
       be reached (usable: the nearest phi, and c, for the next stage);
+    - a new strength scale changed neither phi nor c (no bond fails in the box; not usable);
     - options.shear_evaluations are spent.
     describe(x) names x in the messages. Returns {"knob", "scale", "phi", "c",
     "outcome", "converged", "usable", "moved"}."""
@@ -236,11 +244,16 @@ def search_shear(evaluate, targets, start, options, bracket=(-1.0, 1.0), describ
     f, c = search.run(x, s)
     result = search.ended(x, s, f, c)
     while result is None and search.count < options.shear_evaluations:
-        s = next_scale(s, c, targets["c"])
+        s_new = next_scale(s, c, targets["c"])
         x_new = search.next_knob(x, f)
-        f_new, c = search.run(x_new, s)
+        f_new, c_new = search.run(x_new, s_new)
+        if x_new == x and s_new != s and same_result((f, c), (f_new, c_new)):
+            return search.finish(x_new, s_new, f_new, c_new, (
+                "c stays %.0f Pa and phi %.1f deg from strength scale %.4g to %.4g: no bond fails in the box "
+                "(the peaks are not bond strength), so the scale cannot set c here"
+                % (c_new, f_new + targets["phi"], s, s_new)), False, False)
         search.update_bracket(x, f, x_new, f_new)
-        x, f = x_new, f_new
+        x, s, f, c = x_new, s_new, f_new, c_new
         result = search.ended(x, s, f, c)
     return result or search.finish(x, s, f, c, "no convergence in %d direct shears" % options.shear_evaluations,
                                    False, False)

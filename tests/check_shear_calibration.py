@@ -94,6 +94,15 @@ def check_search():
                      abs(4500.0 * fine["scale"] / 10000 - 1) <= 0.1,
                      "phi further off at the bracket end: back to the start, nearer, with c within 10%%: %s"
                      % fine["outcome"])
+    def unbroken(x, scale):  # the fine soil at its K_n*: above scale 2 no bond fails in the box
+        return 20.0 + 10.0 * x, 2000.0 * min(scale, 2.0)
+    calls = []
+    stuck = shear_stage.search_shear(lambda x, s: calls.append((x, s)) or unbroken(x, s), {"phi": 35.0, "c": 8000.0},
+                                     (0.5, 1.0), search_options(), bracket=(0.0, 0.5))
+    decktest.require(not stuck["usable"] and stuck["outcome"].startswith("c stays 4000 Pa and phi 25.0 deg from "
+                                                                         "strength scale") and len(calls) == 3,
+                     "a scale that changes neither phi nor c ends the search, not usable, after %d direct shears: %s"
+                     % (len(calls), stuck["outcome"]))
     slow = Response()
     capped = search(slow, (0.0, 1.0), 2)
     decktest.require(not capped["converged"] and not capped["usable"] and len(slow.calls) == 2 and
