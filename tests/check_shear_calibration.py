@@ -94,6 +94,12 @@ def check_search():
                      abs(4500.0 * fine["scale"] / 10000 - 1) <= 0.1,
                      "phi further off at the bracket end: back to the start, nearer, with c within 10%%: %s"
                      % fine["outcome"])
+    check_search_stops()
+
+
+def check_search_stops():
+    """Where the search gives up (not usable): a scale that moves nothing, the evaluations
+    spent; and its two steps: the friction knob's mapping and the strength-scale step."""
     def unbroken(x, scale):  # the fine soil at its K_n*: above scale 2 no bond fails in the box
         return 20.0 + 10.0 * x, 2000.0 * min(scale, 2.0)
     calls = []
