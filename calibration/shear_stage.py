@@ -92,10 +92,10 @@ class ShearRuns:
     def __init__(self, soil, options):
         self.soil = soil
         self.options = options
-        launcher = soil_tools.find_tool("launcher", options.launcher)
+        self.launcher = soil_tools.find_tool("launcher", options.launcher)
         files = sorted(glob.glob(os.path.join(DIRECT_SHEAR_DIR, "*.in"))) + [DIRECT_SHEAR, soil_tools.__file__] + \
             [os.path.join(run_tillage.COMMON_DIR, name) for name in ("strength_rule.in", "time_step.in")]
-        self.settings = {"decks": soil_tools.file_digest(files), "build": soil_tools.build_digest(launcher),
+        self.settings = {"decks": soil_tools.file_digest(files), "build": soil_tools.build_digest(self.launcher),
                          "ranks": options.shear_ranks}
         self.cache_dir = os.path.join(options.cache_dir, soil, "shear")
         os.makedirs(self.cache_dir, exist_ok=True)
@@ -126,7 +126,7 @@ class ShearRuns:
 
     def run(self, arguments, output_dir):
         command = [sys.executable, DIRECT_SHEAR, "--ranks", str(self.options.shear_ranks),
-                   "--output-dir", output_dir, "--launcher", soil_tools.find_tool("launcher", self.options.launcher)]
+                   "--output-dir", output_dir, "--launcher", self.launcher]
         command += arguments
         code, lines = soil_tools.run(command, ROOT)
         if code != 0:
@@ -144,11 +144,6 @@ class ShearRuns:
                 "peaks": [{"seed": int(p["specimen_seed"]), "normal_Pa": float(p["normal_stress_at_peak_Pa"]),
                            "shear_Pa": float(p["peak_shear_stress_Pa"]), "at_end": int(p["peak_at_end_of_travel"])}
                           for p in peaks]}
-
-
-def within(phi, cohesion, targets, options):
-    return (abs(phi - targets["phi"]) <= options.phi_tolerance and
-            abs(cohesion / targets["c"] - 1) <= options.cohesion_tolerance)
 
 
 def same_result(first, second):

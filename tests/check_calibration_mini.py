@@ -20,14 +20,8 @@ sys.path.insert(0, os.path.dirname(CALIBRATE))
 import calibrate as calibration  # noqa: E402  (its cache keys)
 
 
-def run_calibrate(workdir, *extra):
-    args = [sys.executable, CALIBRATE, "--soil", "coarse", "--reduced", "--cache-dir", os.path.join(workdir, "runs"),
-            "--output-dir", workdir, "--results", os.path.join(workdir, "RESULTS.md")] + list(extra)
-    return soil_tools.run(args, workdir, timeout=900)
-
-
 def calibrate(workdir):
-    code, lines = run_calibrate(workdir, "--stage", "draught", "--bracket", "1e3", "3e4", "--bracket-points", "2",
+    code, lines = decktest.run_calibrate(workdir, "--stage", "draught", "--bracket", "1e3", "3e4", "--bracket-points", "2",
                                 "--max-iterations", "1", "--jobs", "2")
     output = "\n".join(lines)
     print(output)
@@ -36,7 +30,7 @@ def calibrate(workdir):
 
 
 def check_bad_input(workdir):
-    code, lines = run_calibrate(workdir, "--var", "bladeDepht", "0.1")
+    code, lines = decktest.run_calibrate(workdir, "--var", "bladeDepht", "0.1")
     decktest.require(code == 2 and len(lines) == 1 and
                      lines[0].startswith("calibrate.py: error: unknown deck variable 'bladeDepht' (known: "),
                      "calibrate.py --var bladeDepht 0.1: one line, exit 2 (%d): %s" % (code, lines[:3]))

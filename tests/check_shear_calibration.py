@@ -5,9 +5,11 @@ inputs it sets.
               responses: it reaches both tolerances from a far start, keeps a start that already meets them (one evaluation,
               'moved' false), says which bound phi cannot pass and still brings c
               within its tolerance there (or at the start, where the bound was
-              further off), stops after the evaluations allowed, and
+              further off), stops after the evaluations allowed or (not
+              usable) when a new strength scale changes neither phi nor c, and
               limits a step of the strength scale; shear_stage() on a known
               response of the deck overrides (the fine soil: friction lowered);
+              the direct shear gets the deck's bond switches;
   scale       bondStrengthScale and --bond-strength-scale multiply the cohesion
               the bonds get: a small direct shear with c = 1000 Pa and scale 2
               has the peaks, to the last digit, of c = 2000 Pa and scale 1; zero
@@ -196,15 +198,14 @@ def check_scale():
                                                 "its valid range > 0",
                      "direct shear: --bond-strength-scale 0 refused, exit 2 (%d): %s" % (code, lines[-1]))
     message = "ERROR: bondStrengthScale = 0 is outside its valid range (> 0)"
-    decktest.require(message in decktest.coarse_deck_screen("bondStrengthScale", "0", workdir), "tillage deck: bondStrengthScale 0 stops with '%s'" % message)
+    decktest.require(message in decktest.coarse_deck_screen("bondStrengthScale", "0", workdir),
+                     "tillage deck: bondStrengthScale 0 stops with '%s'" % message)
     decktest.cleanup(workdir)
 
 
 def calibrate(workdir, *extra):
-    command = [sys.executable, CALIBRATE, "--soil", "coarse", "--reduced", "--stage", "shear",
-               "--shear-scene", "small", "--shear-evaluations", "2", "--cache-dir", os.path.join(workdir, "runs"),
-               "--output-dir", workdir, "--results", os.path.join(workdir, "RESULTS.md")] + list(extra)
-    return soil_tools.run(command, workdir, timeout=900)
+    return decktest.run_calibrate(workdir, "--stage", "shear", "--shear-scene", "small", "--shear-evaluations", "2",
+                                  *extra)
 
 
 def check_mini():

@@ -87,6 +87,15 @@ def main(test):
         sys.exit(1)
 
 
+def run_calibrate(workdir, *extra):
+    """calibration/calibrate.py on the coarse soil's reduced scene, its cache, outputs and
+    RESULTS.md in workdir: (exit status, output lines)."""
+    command = [sys.executable, os.path.join(ROOT, "calibration", "calibrate.py"), "--soil", "coarse", "--reduced",
+               "--cache-dir", os.path.join(workdir, "runs"), "--output-dir", workdir,
+               "--results", os.path.join(workdir, "RESULTS.md")] + list(extra)
+    return soil_tools.run(command, workdir, timeout=900)
+
+
 def coarse_deck_screen(name, value, workdir):
     """The screen output of examples/coarse_soil/soil.in run by hand (the launcher, no
     log) with one input set: for the decks' own input checks, which stop it early."""

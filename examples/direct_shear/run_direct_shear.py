@@ -22,7 +22,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 import soil_tools  # noqa: E402  (examples/soil_tools.py)
-from soil_tools import SoilError  # noqa: E402
+from soil_tools import SoilError, write_csv  # noqa: E402
 
 # Sample geometry and loading path (SI; lengths in particle diameters d, so that
 # --particle-diameter scales the box with the particles). "small" is the pipeline
@@ -525,13 +525,13 @@ def plot(path, results, envelope, args, title):
 
 def write_tables(out, results, envelope, args, box_ratio):
     """The curves, peaks, specimens and envelope CSV files."""
-    soil_tools.write_csv(os.path.join(out, "direct_shear_curves.csv"),
+    write_csv(os.path.join(out, "direct_shear_curves.csv"),
               ["specimen_seed", "target_normal_stress_Pa", "shear_displacement_m", "shear_stress_Pa",
                "shear_stress_smoothed_Pa", "normal_stress_Pa", "platen_z_m", "bonds_intact", "bonds_broken"],
               [[r["seed"], r["target"], r["displacement"][k], r["shear"][k], r["smoothed"][k], r["normal"][k],
                 r["platen_z"][k], int(r["intact"][k]), int(r["broken"][k])]
                for r in results for k in range(len(r["displacement"]))])
-    soil_tools.write_csv(os.path.join(out, "direct_shear_peaks.csv"),
+    write_csv(os.path.join(out, "direct_shear_peaks.csv"),
               ["specimen_seed", "target_normal_stress_Pa", "normal_stress_at_peak_Pa", "peak_shear_stress_Pa",
                "displacement_at_peak_m", "peak_at_end_of_travel", "solid_fraction", "bonds_created",
                "bonds_broken_at_peak", "bonds_broken_at_end", "broken_tension", "broken_shear", "broken_bending",
@@ -539,11 +539,11 @@ def write_tables(out, results, envelope, args, box_ratio):
               [[r["seed"], r["target"], r["peak_normal"], r["peak_shear"], r["peak_displacement"],
                 int(r["peak_at_end"]), r["solid_fraction"], r["created"], int(r["broken"][r["peak_index"]]),
                 int(r["broken"][-1])] + r["modes"] for r in results])
-    soil_tools.write_csv(os.path.join(out, "direct_shear_specimens.csv"),
+    write_csv(os.path.join(out, "direct_shear_specimens.csv"),
               ["specimen_seed", "particles", "cohesion_Pa", "friction_angle_deg", "fit_r_squared"],
               [[f["seed"], f["count"], f["cohesion"], f["friction_angle"], f["r_squared"]] for f in envelope["fits"]])
     c, phi = envelope["cohesion"], envelope["friction_angle"]
-    soil_tools.write_csv(os.path.join(out, "direct_shear_envelope.csv"),
+    write_csv(os.path.join(out, "direct_shear_envelope.csv"),
               ["quantity", "unit", "input", "dem", "ci95_low", "ci95_high", "std_over_specimens"],
               [["cohesion", "Pa", args.soil_cohesion, c["mean"], c["low"], c["high"], c["std"]],
                ["friction_angle", "deg", args.soil_friction_angle, phi["mean"], phi["low"], phi["high"], phi["std"]],
