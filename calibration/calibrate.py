@@ -61,7 +61,8 @@ class DraughtRuns:
         self.variables = dict(variables)
         # A changed deck, driver or build, or another rank count, is a new run.
         decks = sorted(glob.glob(os.path.join(run_tillage.COMMON_DIR, "*.in"))) + \
-            [run_tillage.soil_file(soil), run_tillage.__file__, soil_tools.__file__]
+            [run_tillage.soil_file(soil), run_tillage.soil_file(soil, "presets.in"), run_tillage.__file__,
+             soil_tools.__file__]
         launcher = soil_tools.find_tool("launcher", options.launcher)
         self.settings = {"variables": self.variables, "reduced": options.reduced,
                          "ranks": options.ranks, "decks": soil_tools.file_digest(decks),

@@ -39,6 +39,7 @@ REDUCED_DIAMETER = 0.02
 RECORD_VERSION = 2  # of the cached run records: a new field is a new version
 ORDER_RANGE = (50, 400)  # orders p of the extrapolation searched, in hundredths
 PRESET_TARGETS = (("quick", 0.15), ("default", 0.05), ("converged", 0.02))
+CALIBRATION_RUNS = os.path.join(os.path.dirname(EXAMPLES_DIR), "calibration", "calibration_runs.csv")
 
 
 # ----------------------------------------------------------------------------- the plan
@@ -85,15 +86,19 @@ def study_plan(soil, quick):
 
     if quick:
         return [size(1.0), knob("timeStepFraction", 0.3), size(0.8)]
-    return ([size(1.0), size(1.5), size(1.25), knob("timeStepFraction", 0.8),
-             knob("timeStepFraction", 0.3), size(0.8), knob("timeStepFraction", 0.2), size(2.0 / 3.0),
-             knob("binLength", 0.7), knob("binLength", 1.0), knob("binWidth", 0.45), knob("binWidth", 0.8),
+    # The sizes the reference is extrapolated from come first, the two dearest points last.
+    return ([size(1.0), size(1.5), size(1.25), size(0.8), size(2.0 / 3.0), size(4.0 / 7.0),
+             knob("timeStepFraction", 0.8), knob("timeStepFraction", 0.3), knob("timeStepFraction", 0.2),
+             knob("binWidth", 0.45), knob("binWidth", 0.8), knob("binLength", 0.7), knob("binLength", 1.0),
              knob("settleKineticEnergyRatio", 1e-3), knob("settleKineticEnergyRatio", 1e-5),
-             knob("bondGap", 0.02), knob("bondGap", 0.1), size(4.0 / 7.0), size(0.5),
-             knob("timeStepFraction", 0.1)])
+             knob("bondGap", 0.02), knob("bondGap", 0.1), size(0.5), knob("timeStepFraction", 0.1)])
 
 
 # ----------------------------------------------------------------------------- running
+
+def presets_path(soil, examples_dir=EXAMPLES_DIR):
+    return os.path.join(examples_dir, "%s_soil" % soil, "presets.in")
+
 
 def deck_digest(soil):
     common = os.path.join(EXAMPLES_DIR, "common")
@@ -116,7 +121,10 @@ class Runner:
         self.ran = 0
 
     def key(self, inputs):
-        text = json.dumps(dict(self.identity, inputs=inputs), sort_keys=True)
+        identity = dict(self.identity, inputs=inputs)
+        if "preset" in inputs:  # its size and stiffnesses come from the soil's presets.in
+            identity["presets"] = soil_tools.file_digest([presets_path(self.soil)])
+        text = json.dumps(identity, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:20]
 
     def cached(self, inputs):
@@ -158,10 +166,10 @@ class Runner:
         return record
 
 
-def predicted_wall(done, inputs, default_wall):
-    """Wall time (s) of a run from the measured cost law of the runs so far: ∝ d^-b, b fitted
-    (4 when fewer than two sizes ran: d^-3 particles times d^-1 steps), and ∝ 1/dt fraction."""
-    d = float(inputs["particleDiameter"])
+def predicted_wall(done, d, inputs, default_wall):
+    """Wall time (s) of a run at particle size d from the measured cost law of the runs so
+    far: ∝ d^-b, b fitted (4 when fewer than two sizes ran: d^-3 particles times d^-1
+    steps), and ∝ 1/dt fraction."""
     sizes = {}
     for record in done:
         if record["knob"] == "particleDiameter":
@@ -175,20 +183,18 @@ def predicted_wall(done, inputs, default_wall):
     return wall * 0.5 / float(inputs.get("timeStepFraction", 0.5))
 
 
-def run_study(soil, options, report):
-    runner = Runner(soil, options)
-    seeds = [DEFAULT_SEED] + primes_after(DEFAULT_SEED, options.seeds - 1)
-    deadline = time.time() + 60.0 * options.budget_minutes
-    done, skipped = [], []
-    extra_default_seeds = primes_after(seeds[-1], max(0, options.default_seeds - options.seeds))
-    points = [(knob, value, inputs, seeds) for knob, value, inputs in study_plan(soil, options.quick)]
-    points.insert(7, points[0][:3] + (extra_default_seeds,))  # the default's extra seeds: SE vs n
+def run_points(runner, points, deadline, options, report, done=None, skipped=None):
+    """Runs (knob, value, inputs, seeds) points, cached ones from the cache, the others
+    while the budget lasts; returns the records done and the runs skipped."""
+    done = [] if done is None else done
+    skipped = [] if skipped is None else skipped
     for knob, value, inputs, point_seeds in points:
         for seed in point_seeds:
             run_inputs = dict(inputs, particleSeed=str(seed))
             record = runner.cached(run_inputs)
             if record is None:
-                expected = predicted_wall(done, run_inputs, options.default_wall)
+                diameter = float(run_inputs.get("particleDiameter", value))  # a preset's: its value
+                expected = predicted_wall(done, diameter, run_inputs, options.default_wall)
                 if options.report_only or time.time() + expected > deadline:
                     skipped.append((knob, value, seed, expected))
                     report("skipped %s = %g seed %d: expected %.0f s, budget left %.0f s"
@@ -196,10 +202,30 @@ def run_study(soil, options, report):
                     continue
                 report("running %s = %g seed %d (expected %.0f s)" % (knob, value, seed, expected))
                 record = runner.run(run_inputs)
-            record = dict(record, knob=knob, value=value, seed=seed)
-            done.append(record)
+            done.append(dict(record, knob=knob, value=value, seed=seed))
+    return done, skipped
+
+
+def run_study(soil, options, report, deadline):
+    runner = Runner(soil, options)
+    seeds = [DEFAULT_SEED] + primes_after(DEFAULT_SEED, options.seeds - 1)
+    extra_default_seeds = primes_after(seeds[-1], max(0, options.default_seeds - options.seeds))
+    points = [(knob, value, inputs, seeds) for knob, value, inputs in study_plan(soil, options.quick)]
+    # The default's extra seeds (standard error against n) after the time steps.
+    points.insert(min(len(points), 9), points[0][:3] + (extra_default_seeds,))
+    done, skipped = run_points(runner, points, deadline, options, report)
     report("%s: %d runs, %d new, %d skipped over the budget" % (soil, len(done), runner.ran, len(skipped)))
-    return done, skipped, runner.identity
+    return done, skipped, runner
+
+
+def run_preset_checks(runner, study, deadline, options, report):
+    """The presets other than the default run through the deck (`preset NAME`, the size and
+    stiffnesses from presets.in), at the study's seeds: the combined check that the deck
+    gives what the size runs promise. Records and skipped runs."""
+    seeds = [DEFAULT_SEED] + primes_after(DEFAULT_SEED, options.seeds - 1)
+    points = [("preset " + name, row["value"], {"preset": name}, seeds)
+              for name, _, row in presets(study) if row is not None and name != "default"]
+    return run_points(runner, points, deadline, options, report)
 
 
 # ----------------------------------------------------------------------------- analysis
@@ -330,6 +356,8 @@ def analyse(soil, records, skipped, identity):
     default_value = REDUCED_DIAMETER if identity["quick"] else DEFAULT_DIAMETER
     defaults = [r for r in records if r["knob"] == "particleDiameter" and abs(r["value"] - default_value) < 1e-12]
     return {"soil": soil, "rows": rows, "reference_N": ref, "reference_error_N": ref_error,
+            "reference_is_finest": not (extrapolation and not extrapolation["at_edge"]), "preset_checks": [],
+            "default_diameter": default_value,
             "extrapolation": extrapolation, "sizes": sizes, "front": pareto(rows),
             "size_exponent": cost_law(rows, "particleDiameter"),
             "step_exponent": cost_law(rows, "timeStepFraction"),
@@ -340,10 +368,22 @@ def analyse(soil, records, skipped, identity):
 
 
 def presets(study):
+    """(name, target, row) of the decks' presets, which set the particle size (the knob the
+    error rests on; the others move the draught by about their seed error): default is
+    the decks' own size, quick and converged the cheapest size on the size runs' Pareto
+    front within their error. When the finest run is the reference it is left out: its
+    error is zero by definition."""
+    sizes = [r for r in study["rows"] if r["knob"] == "particleDiameter"]
+    if study["reference_is_finest"] and sizes:
+        sizes = [r for r in sizes if r["value"] != min(s["value"] for s in sizes)]
+    front = pareto(sizes)
     chosen = []
     for name, target in PRESET_TARGETS:
-        fitting = [r for r in study["front"] if r["rel_error"] <= target]
-        chosen.append((name, target, fitting[0] if fitting else None))
+        if name == "default":
+            row = next((r for r in sizes if abs(r["value"] - study["default_diameter"]) < 1e-12), None)
+        else:
+            row = next((r for r in front if r["rel_error"] <= target), None)
+        chosen.append((name, target, row))
     return chosen
 
 
@@ -358,7 +398,8 @@ def write_runs_csv(path, records, reference_value):
         writer = csv.writer(handle)
         writer.writerow(columns)
         for r in records:
-            writer.writerow([r["knob"], "%g" % r["value"], r["seed"], r["inputs"]["particleDiameter"],
+            diameter = r["inputs"].get("particleDiameter", "%g" % r["value"])  # a preset's: its value
+            writer.writerow([r["knob"], "%g" % r["value"], r["seed"], diameter,
                              r["inputs"].get("timeStepFraction", "0.5"), r["particles"],
                              "%.2f" % r["draught_mean_N"], "%.2f" % r["draught_std_N"], r["samples"],
                              "%.4f" % (abs(r["draught_mean_N"] - reference_value) / reference_value),
@@ -502,34 +543,126 @@ def cost_lines(study):
 
 
 def preset_lines(study):
-    """The presets chosen from the Pareto front."""
-    extrapolation = study["extrapolation"]
-    trusted = extrapolation is not None and not extrapolation["at_edge"]
-    lines = ["", "Presets chosen from the Pareto front (the cheapest point within each error)%s:" % (
-        "" if trusted else "; with the finest run as the reference they are optimistic, candidates to "
-        "check against a finer run, not presets to ship"), "",
-              "| preset | target | inputs | error | wall (s) | particles |", "|---|---|---|---|---|---|"]
+    """The presets of the decks, as presets.in gives them."""
+    lines = ["", "Presets (`-var preset quick|default|converged` of the %s deck, written to `%s_soil/presets.in`): "
+             "each sets the particle size, with the ball and wall springs ∝ d and the bond stiffnesses per area "
+             "∝ 1/d of the values given for the default size (examples/common/preset.in)%s:" % (
+                 study["soil"], study["soil"], "; the errors are against the finest run, so lower bounds"
+                 if study["reference_is_finest"] else ""), "",
+             "| preset | target | particle diameter (m) | error | ± | wall (s) | particles |",
+             "|---|---|---|---|---|---|---|"]
     for name, target, row in presets(study):
         if row is None:
-            lines.append("| %s | %.0f %% | not reached in this study | – | – | – |" % (name, 100 * target))
+            lines.append("| %s | %.0f %% | no size within it in this study: the deck refuses the preset "
+                         "| – | – | – | – |" % (name, 100 * target))
         else:
-            inputs = row["members"][0]["inputs"]
-            text = ", ".join("%s=%s" % (k, v) for k, v in sorted(inputs.items()) if k != "particleSeed")
-            lines.append("| %s | %.0f %% | %s | %.1f %% | %.0f | %d |" % (name, 100 * target, text,
-                                                                       100 * row["rel_error"], row["wall_s"],
-                                                                       row["particles"]))
+            lines.append("| %s | %.0f %% | %g | %.1f %% | %.1f %% | %.0f | %d |" % (
+                name, 100 * target, row["value"], 100 * row["rel_error"], 100 * row["rel_error_bar"],
+                row["wall_s"], row["particles"]))
     return lines
+
+
+def preset_check_lines(study):
+    """The presets run through the deck against the size runs they were chosen from."""
+    checks = study["preset_checks"]
+    if not checks:
+        return []
+    sizes = {r["value"]: r for r in study["rows"] if r["knob"] == "particleDiameter"}
+    lines = ["", "The presets through the deck (`--var preset NAME` of `run_tillage.py`, the same seeds), against "
+             "the size run they were chosen from (which set the stiffnesses itself, to 6 digits):", "",
+             "| preset | d (m) | seeds | draught (N) | ± (N) | size run (N) | difference over its error | error "
+             "| wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in checks:
+        size = sizes[r["value"]]
+        lines.append("| %s | %g | %d | %.1f | %.1f | %.1f | %.1f σ | %.1f %% | %.0f |" % (
+            r["knob"].split()[1], r["value"], r["seeds"], r["draught_N"], r["error_N"], size["draught_N"],
+            abs(r["draught_N"] - size["draught_N"]) / max(math.hypot(r["error_N"], size["error_N"]), 1e-9),
+            100 * abs(r["draught_N"] - study["reference_N"]) / study["reference_N"], r["wall_s"]))
+    return lines
+
+
+def write_presets(path, study):
+    """The soil's presets.in, read by examples/common/preset.in."""
+    lines = ["# SPDX-License-Identifier: GPL-2.0-or-later",
+             "# Generated by examples/accuracy_cost.py: edit that, not this (examples/ACCURACY.md).",
+             "# The %s soil's resolution presets: presetDiameter_<name> (m) and" % study["soil"],
+             "# presetSizeRatio_<name>, d over the decks' default size (examples/common/preset.in)."]
+    for name, target, row in presets(study):
+        if name == "default":
+            continue
+        if row is None:
+            lines.append("# %s: no size within %.0f %% in the study" % (name, 100 * target))
+            continue
+        lines.append("# %s: %.1f %% from the reference, %.0f s on %d ranks, %d particles" % (
+            name, 100 * row["rel_error"], row["wall_s"], study["identity"]["ranks"], row["particles"]))
+        lines.append("variable presetDiameter_%s index %g" % (name, row["value"]))
+        lines.append("variable presetSizeRatio_%s index %.10g" % (name, row["value"] / study["default_diameter"]))
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as handle:
+        handle.write("\n".join(lines) + "\n")
+    return path
 
 
 def study_section(study, files, budget, report_only):
     lines = ["## %s soil" % study["soil"].capitalize(), ""]
     lines += reference_lines(study) + knob_lines(study) + cost_lines(study) + preset_lines(study)
+    lines += preset_check_lines(study)
+    lines += calibration_lines(study, CALIBRATION_RUNS)
     if study["skipped"]:
         why = ("not in the cache (`--report-only` runs nothing)" if report_only else
                "left out over the budget of %g min (predicted wall time from the cost law)" % budget)
         lines += ["", "Points %s: %s." % (why, ", ".join("%s = %g seed %d (%.0f s)" % s for s in study["skipped"]))]
     lines += ["", "![error against cost](accuracy/%s)" % os.path.basename(files["map"]),
               "![draught against particle size](accuracy/%s)" % os.path.basename(files["size"]), ""]
+    return lines
+
+
+def calibration_slope(soil, path):
+    """(K_n*, dF/d ln K_n, UEE target) of the soil's last calibration round in
+    calibration_runs.csv: K_n* the run nearest the target (as calibrate.py reports it), the
+    slope fitted over the round's runs within a factor 2 of it (neighbouring runs alone
+    are too close for the draught's noise); None without runs on both sides of the target."""
+    if not os.path.exists(path):
+        return None
+    with open(path) as handle:
+        rows = [r for r in csv.DictReader(handle) if r["soil"] == soil]
+    if not rows:
+        return None
+    last = max(int(r["round"]) for r in rows)
+    runs = sorted((float(r["ballNormalStiffness_N_m"]), float(r["draught_mean_N"]), float(r["uee_target_N"]))
+                  for r in rows if int(r["round"]) == last)
+    target = runs[0][2]
+    if not (min(f for _, f, _ in runs) <= target <= max(f for _, f, _ in runs)):
+        return None
+    stiffness = min(runs, key=lambda run: abs(run[1] - target))[0]
+    near = [(math.log(k), f) for k, f, _ in runs if 0.5 <= k / stiffness <= 2.0]
+    if len(near) < 2:
+        return None
+    return stiffness, line_fit(near)[0], target
+
+
+def calibration_lines(study, calibration_csv):
+    """How the calibrated K_n would move with each preset, estimated from the draught's
+    slope against ln K_n at the calibration and the preset's draught against the default's."""
+    found = calibration_slope(study["soil"], calibration_csv)
+    chosen = [(name, row) for name, _, row in presets(study) if row is not None]
+    default = next((row for name, row in chosen if name == "default"), None)
+    if found is None or default is None:
+        return ["", "How the calibrated K_n moves with the preset: no calibration of the %s soil that brackets "
+                "its UEE target in `calibration/calibration_runs.csv`." % study["soil"]]
+    stiffness, slope, target = found
+    lines = ["", "How the calibrated K_n moves with the preset (an estimate, not a calibration per preset): "
+             "K_n* = %.0f N/m at the default size, where the draught rises by %.0f N per e-fold of K_n "
+             "(`calibration/calibration_runs.csv`, last round: K_n* its run nearest the UEE's %.0f N, the slope "
+             "fitted over its runs within a factor 2 of K_n*). A preset "
+             "whose draught is a fraction e above the default's at the decks' K_n, if it is so at K_n* too, "
+             "needs K_n* · exp(−e·%.0f N / %.0f N) given for the default size (the preset scales it):"
+             % (stiffness, slope, target, target, slope), "",
+             "| preset | draught over the default's | K_n* to give (N/m, at 18 mm) |", "|---|---|---|"]
+    for name, row in chosen:
+        excess = row["draught_N"] / default["draught_N"] - 1
+        lines.append("| %s | %+.1f %% | %.0f |" % (name, 100 * excess, stiffness * math.exp(-excess * target / slope)))
     return lines
 
 
@@ -561,11 +694,10 @@ def write_report(path, studies, options):
               "time at that preset).", "", effects_section(),
               "## Where the paper's setting would lie", "",
               "Mak, Chen & Sadek (2012) do not give their particle size in what could be read of the paper. "
-              "With their ball stiffness at a known diameter d_p, the point on the size curve above at d_p "
-              "(with K_n scaled as here) would be their discretisation error; the calibrated K_n of "
-              "`calibration/` was found at the default d = 18 mm and moves with the preset by the K_n ∝ d "
-              "scaling only if the draught's resolution error is small at that preset: it is not measured "
-              "here (calibration per preset is not run).", ""]
+              "Were it known, d_p, their discretisation error would be the size curve's error at d_p, and "
+              "their ball stiffness compares with the decks' as K_n·(18 mm/d_p) at 18 mm (the scaling of the "
+              "presets). Until then the paper's calibrated K_n values (6e3 and 2e4 N/m) are read here as values "
+              "at the decks' default size, which is an assumption, not a finding.", ""]
     with open(path, "w") as handle:
         handle.write("\n".join(lines))
 
@@ -600,11 +732,19 @@ def main(argv=None):
     os.makedirs(folder, exist_ok=True)
     studies = []
     for soil in (SOILS if options.soil == "both" else (options.soil,)):
-        records, skipped, identity = run_study(soil, options, print)
+        deadline = time.time() + 60.0 * options.budget_minutes
+        records, skipped, runner = run_study(soil, options, print, deadline)
         if not records:
             raise soil_tools.SoilError("%s: no run fitted in the budget" % soil)
-        study = analyse(soil, records, skipped, identity)
-        write_runs_csv(os.path.join(folder, "%s_runs.csv" % soil), records, study["reference_N"])
+        study = analyse(soil, records, skipped, runner.identity)
+        write_presets(presets_path(soil, options.output_dir), study)
+        # The decks read examples/: the presets are checked through them only when written there.
+        if not options.quick and os.path.realpath(options.output_dir) == os.path.realpath(EXAMPLES_DIR):
+            checks, skipped_checks = run_preset_checks(runner, study, deadline, options, print)
+            study["preset_checks"] = grouped(checks)
+            study["skipped"] += skipped_checks
+        write_runs_csv(os.path.join(folder, "%s_runs.csv" % soil),
+                       records + [m for r in study["preset_checks"] for m in r["members"]], study["reference_N"])
         studies.append((study, plot(study, folder)))
     write_report(os.path.join(options.output_dir, "ACCURACY.md"), studies, options)
     print("wrote %s and %s" % (os.path.join(options.output_dir, "ACCURACY.md"), folder))

@@ -40,14 +40,14 @@ SOILS = ("coarse", "fine")
 # Which include defines which inputs: soil inputs shape the settled bin and go
 # to both stages; bin inputs only to the bin stage (the cut stage reads the
 # bin's own from bin_state.in); blade and run inputs leave the bin untouched.
-SOIL_INPUT_FILES = ("soil_properties.in",)
+SOIL_INPUT_FILES = ("preset.in", "soil_properties.in")
 BIN_INPUT_FILES = ("bin_inputs.in",)
 BLADE_INPUT_FILES = ("blade_inputs.in", "tillage.in")
 # Set by this driver, not by --var.
 DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade", "soilUee")
 # Deck files a cached bin was built by: editing one invalidates the cache.
-BIN_DECK_FILES = ("soil_properties.in", "strength_rule.in", "bin_inputs.in", "bin.in", "settle.in",
-                  "soil_model.in", "time_step.in", "bonding.in", "tillage.in")
+BIN_DECK_FILES = ("preset.in", "soil_properties.in", "strength_rule.in", "bin_inputs.in", "bin.in",
+                  "settle.in", "soil_model.in", "time_step.in", "bonding.in", "tillage.in")
 
 # The reduced scene of the test suite: a small bin of large particles and a
 # shallower cut, about 4.5k particles.
@@ -66,7 +66,7 @@ BIN_LINE = re.compile(r"^bin: (\S+) particles, particle density (\S+) kg/m\^3, b
 PARTICLES_LINE = re.compile(r"^particles: (\S+) at the start of the cut, (\S+) at its end")
 PROGRESS_LINE = re.compile(r"^progress: (\S+)% of the cut, blade edge at (\S+) m, draught (\S+) N")
 SETTLING_LINE = re.compile(r"^settling: t = (\S+) s, kinetic energy ratio (\S+) \(settled below (\S+)\)")
-CORE_PACKING_LINE = re.compile(r"^variable corePacking equal (\S+)$")
+BUILT_LINE = "^variable %s equal (\\S+)$"  # a value bin_state.in records
 WORD = re.compile(r"^[A-Za-z_]\w*$")  # the default of a word input; numbers and ${...} are not
 
 
@@ -81,8 +81,9 @@ def read_inputs(path):
     return inputs
 
 
-def soil_file(soil):
-    return os.path.join(EXAMPLES_DIR, "%s_soil" % soil, "soil.in")
+def soil_file(soil, name="soil.in"):
+    """A file of the soil's deck folder: its soil.in, or presets.in."""
+    return os.path.join(EXAMPLES_DIR, "%s_soil" % soil, name)
 
 
 def deck_inputs(soil):
@@ -142,7 +143,8 @@ def bin_key(soil, classes, variables, ranks, launcher):
     particles' insertion and packing depend on the decomposition)."""
     shaping = {name: value for name, value in variables.items()
                if name in classes["soil"] or name in classes["bin"]}
-    files = [soil_file(soil)] + [os.path.join(COMMON_DIR, name) for name in BIN_DECK_FILES]
+    files = [soil_file(soil), soil_file(soil, "presets.in")] + [os.path.join(COMMON_DIR, name)
+                                                               for name in BIN_DECK_FILES]
     text = json.dumps({"soil": soil, "inputs": shaping, "decks": soil_tools.file_digest(files),
                        "build": soil_tools.build_digest(launcher), "ranks": int(ranks)}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16], shaping
@@ -269,15 +271,16 @@ def soil_response(result, classes, variables, solutions, output_dir):
         return float(effective_value(classes, variables, name))
     state = os.path.join(result["bin_dir"], "bin_state.in")
     with open(state) as handle:
-        packing = float(soil_tools.last_match(handle.read().splitlines(), CORE_PACKING_LINE,
-                                              "corePacking", state).group(1))
+        state_lines = handle.read().splitlines()
+
+    def built(name):  # the bin's own value: a preset may have set it
+        return float(soil_tools.last_match(state_lines, re.compile(BUILT_LINE % name), name, state).group(1))
     scene = response.Scene(
         bin_length=value("binLength"), bin_width=value("binWidth"), soil_depth=value("binSoilDepth"),
-        diameter=value("particleDiameter"),
-        largest_diameter=value("particleDiameter") * (1 + value("particleSizeSpread")),
+        diameter=built("particleDiameter"), largest_diameter=built("largestDiameter"),
         blade_width=value("bladeWidth"), blade_depth=value("bladeDepth"), rake_deg=value("bladeRakeAngle"),
         thickness=value("bladeThickness"), clearance=value("bladeClearance"), blade_speed=value("bladeSpeed"),
-        edge_x=value("cutLength"), packing=packing, start_edge_x=-value("bladeStartGap"),
+        edge_x=value("cutLength"), packing=built("corePacking"), start_edge_x=-value("bladeStartGap"),
         steady_start_x=value("steadyStartDistance"))
     betas = {model: None if isinstance(beta, str) else beta
              for model, beta in uee_column(solutions, "beta_N_gamma_deg").items()}

@@ -39,6 +39,12 @@ def test():
         decktest.require(all(math.isfinite(float(r[column])) and float(r[column]) >= 0 for r in rows),
                          "%s finite and >= 0 in every run" % column)
     decktest.require(all(float(r["draught_mean_N"]) > 0 for r in rows), "every draught positive")
+    with open(os.path.join(folder, "coarse_soil", "presets.in")) as handle:
+        presets = [line.split() for line in handle if line.startswith("variable preset")]
+    sizes = {float(r["particleDiameter_m"]) for r in rows}
+    decktest.require(all(len(p) == 4 and p[2] == "index" for p in presets) and
+                     all(float(p[3]) in sizes for p in presets if p[1].startswith("presetDiameter_")),
+                     "presets.in written, each preset at a size that ran (%s)" % [p[1:] for p in presets])
     decktest.require("3 runs, 3 new" in first, "the first call ran all three")
     second = study(folder)
     decktest.require("3 runs, 0 new" in second, "the second call reused all three from the cache")

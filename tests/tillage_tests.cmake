@@ -7,3 +7,5 @@ soil_deck_test(tillage.reduced_scene check_tillage_reduced.py)
 # The soil response's geometry on synthetic particle sets with exact answers
 # (plain Python with numpy and VTK, no LIGGGHTS run).
 soil_deck_test(tillage.soil_response_geometry check_soil_response.py)
+# The decks' resolution presets (-var preset) on the bin stage of a small bin.
+soil_deck_test(tillage.presets check_presets.py)
