@@ -39,6 +39,8 @@ REDUCED_DIAMETER = 0.02
 RECORD_VERSION = 2  # of the cached run records: a new field is a new version
 ORDER_RANGE = (50, 400)  # orders p of the extrapolation searched, in hundredths
 PRESET_TARGETS = (("quick", 0.15), ("default", 0.05), ("converged", 0.02))
+# The knobs' runs get this share of the budget, the presets' check through the deck the rest.
+STUDY_SHARE = 0.85
 CALIBRATION_RUNS = os.path.join(os.path.dirname(EXAMPLES_DIR), "calibration", "calibration_runs.csv")
 
 
@@ -732,15 +734,17 @@ def main(argv=None):
     os.makedirs(folder, exist_ok=True)
     studies = []
     for soil in (SOILS if options.soil == "both" else (options.soil,)):
-        deadline = time.time() + 60.0 * options.budget_minutes
-        records, skipped, runner = run_study(soil, options, print, deadline)
+        started = time.time()
+        records, skipped, runner = run_study(soil, options, print,
+                                             started + STUDY_SHARE * 60.0 * options.budget_minutes)
         if not records:
             raise soil_tools.SoilError("%s: no run fitted in the budget" % soil)
         study = analyse(soil, records, skipped, runner.identity)
         write_presets(presets_path(soil, options.output_dir), study)
         # The decks read examples/: the presets are checked through them only when written there.
         if not options.quick and os.path.realpath(options.output_dir) == os.path.realpath(EXAMPLES_DIR):
-            checks, skipped_checks = run_preset_checks(runner, study, deadline, options, print)
+            checks, skipped_checks = run_preset_checks(runner, study, started + 60.0 * options.budget_minutes,
+                                                       options, print)
             study["preset_checks"] = grouped(checks)
             study["skipped"] += skipped_checks
         write_runs_csv(os.path.join(folder, "%s_runs.csv" % soil),
