@@ -391,7 +391,7 @@ def parse_arguments(argv):
     parser.add_argument("--tolerance", type=float, default=0.02, help="relative draught tolerance (default 0.02)")
     parser.add_argument("--max-iterations", type=int, default=8)
     parser.add_argument("--rounds", type=int, default=3, help="most shear + draught rounds of --stage both (default 3)")
-    parser.add_argument("--rolling-model", choices=["cdt", "epsd", "epsd2", "epsd3"], default="epsd2",
+    parser.add_argument("--rolling-model", choices=shear_stage.ROLLING_MODELS, default="epsd2",
                         help="rolling resistance the shear stage sets (default epsd2)")
     parser.add_argument("--rolling-max", type=float, default=0.5,
                         help="largest rolling resistance mu_r of the shear stage, in (0, 1] (default 0.5)")

@@ -21,6 +21,11 @@ import soil_tools  # noqa: E402  (examples/soil_tools.py)
 
 DIRECT_SHEAR_DIR = os.path.join(ROOT, "examples", "direct_shear")
 DIRECT_SHEAR = os.path.join(DIRECT_SHEAR_DIR, "run_direct_shear.py")
+sys.path.insert(0, DIRECT_SHEAR_DIR)
+import run_direct_shear  # noqa: E402  (its table of rolling models; its runs go through the command line)
+
+# The rolling models the shear stage can set: the direct shear's, less none.
+ROLLING_MODELS = sorted(name for name in run_direct_shear.ROLLING_MODELS if name != "none")
 # The bin's particle density is rho_b over its packing, which only the bin run
 # measures; the shear box takes rho_b over this guess (the box's solid fraction).
 PACKING_GUESS = 0.6

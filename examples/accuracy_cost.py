@@ -607,7 +607,10 @@ def write_presets(path, study):
 
 
 def study_section(study, files, budget, report_only):
-    lines = ["## %s soil" % study["soil"].capitalize(), ""]
+    identity = study["identity"]
+    lines = ["## %s soil" % study["soil"].capitalize(), "",
+             "Runs keyed on the decks' digest %s and the build's %s (sha256, first 12 digits: "
+             "examples/README.md, \"Accuracy and cost\", Cache)." % (identity["decks"][:12], identity["build"][:12]), ""]
     lines += reference_lines(study) + knob_lines(study) + cost_lines(study) + preset_lines(study)
     lines += preset_check_lines(study)
     lines += calibration_lines(study, CALIBRATION_RUNS)
