@@ -608,9 +608,12 @@ def write_presets(path, study):
 
 def study_section(study, files, budget, report_only):
     identity = study["identity"]
+    members = [m for r in study["rows"] + study["preset_checks"] for m in r["members"]]
     lines = ["## %s soil" % study["soil"].capitalize(), "",
-             "Runs keyed on the decks' digest %s and the build's %s (sha256, first 12 digits: "
-             "examples/README.md, \"Accuracy and cost\", Cache)." % (identity["decks"][:12], identity["build"][:12]), ""]
+             "%d runs, their wall times adding up to %.0f min, keyed on the decks' digest %s and the build's %s "
+             "(sha256, first 12 digits: examples/README.md, \"Accuracy and cost\", Cache)." % (
+                 len(members), sum(m["wall_s"] for m in members) / 60.0, identity["decks"][:12],
+                 identity["build"][:12]), ""]
     lines += reference_lines(study) + knob_lines(study) + cost_lines(study) + preset_lines(study)
     lines += preset_check_lines(study)
     lines += calibration_lines(study, CALIBRATION_RUNS)
