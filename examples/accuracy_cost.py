@@ -11,8 +11,9 @@ map with its Pareto front and the presets chosen from it.
 Every run goes through examples/run_tillage.py and is cached (key: soil, inputs,
 ranks, a digest of the decks and drivers and of the build); a second call reuses
 what is there and runs only what is missing, so a study can be stopped and
-resumed. Writes examples/accuracy/<soil>_runs.csv, PNG plots and
-examples/ACCURACY.md (examples/README.md, "Accuracy and cost")."""
+resumed. Writes examples/accuracy/<soil>_runs.csv, PNG plots, the decks' presets
+examples/<soil>_soil/presets.in and examples/ACCURACY.md (examples/README.md,
+"Accuracy and cost")."""
 import argparse
 import csv
 import datetime
@@ -185,11 +186,10 @@ def predicted_wall(done, d, inputs, default_wall):
     return wall * 0.5 / float(inputs.get("timeStepFraction", 0.5))
 
 
-def run_points(runner, points, deadline, options, report, done=None, skipped=None):
+def run_points(runner, points, deadline, options, report):
     """Runs (knob, value, inputs, seeds) points, cached ones from the cache, the others
     while the budget lasts; returns the records done and the runs skipped."""
-    done = [] if done is None else done
-    skipped = [] if skipped is None else skipped
+    done, skipped = [], []
     for knob, value, inputs, point_seeds in points:
         for seed in point_seeds:
             run_inputs = dict(inputs, particleSeed=str(seed))
