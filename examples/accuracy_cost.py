@@ -208,9 +208,14 @@ def run_points(runner, points, deadline, options, report):
     return done, skipped
 
 
+def study_seeds(options):
+    """The particle seeds of every point: the decks' and the primes after it."""
+    return [DEFAULT_SEED] + primes_after(DEFAULT_SEED, options.seeds - 1)
+
+
 def run_study(soil, options, report, deadline):
     runner = Runner(soil, options)
-    seeds = [DEFAULT_SEED] + primes_after(DEFAULT_SEED, options.seeds - 1)
+    seeds = study_seeds(options)
     extra_default_seeds = primes_after(seeds[-1], max(0, options.default_seeds - options.seeds))
     points = [(knob, value, inputs, seeds) for knob, value, inputs in study_plan(soil, options.quick)]
     # The default's extra seeds (standard error against n) after the time steps.
@@ -224,7 +229,7 @@ def run_preset_checks(runner, study, deadline, options, report):
     """The presets other than the default run through the deck (`preset NAME`, the size and
     stiffnesses from presets.in), at the study's seeds: the combined check that the deck
     gives what the size runs promise. Records and skipped runs."""
-    seeds = [DEFAULT_SEED] + primes_after(DEFAULT_SEED, options.seeds - 1)
+    seeds = study_seeds(options)
     points = [("preset " + name, row["value"], {"preset": name}, seeds)
               for name, _, row in presets(study) if row is not None and name != "default"]
     return run_points(runner, points, deadline, options, report)

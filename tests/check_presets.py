@@ -17,6 +17,8 @@ import tempfile
 import decktest
 from decktest import soil_tools
 
+import run_tillage  # noqa: E402  (its bin_state.in line pattern)
+
 EXAMPLES = os.path.join(decktest.ROOT, "examples")
 # Small enough to settle in seconds, at least 6 of the largest 27 mm particles across,
 # with a blade and cut that fit it.
@@ -48,7 +50,7 @@ def first_critical_step(lines):
 def built_diameter(bin_dir):
     with open(os.path.join(bin_dir, "bin_state.in")) as handle:
         return float(soil_tools.last_match(handle.read().splitlines(),
-                                           re.compile(r"^variable particleDiameter equal (\S+)$"),
+                                           re.compile(run_tillage.BUILT_LINE % "particleDiameter"),
                                            "particleDiameter", "bin_state.in").group(1))
 
 
