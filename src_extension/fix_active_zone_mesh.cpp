@@ -11,7 +11,6 @@
 #include "comm.h"
 #include "error.h"
 #include "fix_mesh_surface.h"
-#include "fix_parallel_bond_create.h"
 #include "group.h"
 #include "modify.h"
 #include "neighbor.h"
@@ -28,7 +27,7 @@ const char *const kUsage =
 }
 
 FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
-  : Fix(lmp, narg, arg), activationDistance(-1.0), frozenBit(0), activatedBit(0), meshFix(NULL),
+  : Fix(lmp, narg, arg), activationDistance(-1.0), frozenBit(0), meshFix(NULL),
     frozeOnce(false), frozenAtStart(0)
 {
   char message[512];
@@ -76,11 +75,6 @@ FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
     error->all(FLERR, message);
   }
   frozenBit = group->bitmask[frozenGroup];
-  // The atoms activated in the current step, for the bond fix to restore
-  // their dormant bonds: a group of its own so that its bit is free.
-  const std::string activatedName = std::string(id) + "_activated";
-  group->create(activatedName.c_str(), NULL);
-  activatedBit = group->bitmask[group->find(activatedName.c_str())];
 
   findMesh();
   force_reneighbor = 1;
@@ -207,11 +201,6 @@ void FixActiveZoneMesh::setup_pre_exchange()
 void FixActiveZoneMesh::post_integrate()
 {
   int *mask = atom->mask;
-  // Last step's activated atoms have had their bonds restored; ghosts too,
-  // so that no stale bit reaches the bond fix before the next borders.
-  const int nall = atom->nlocal + atom->nghost;
-  for (int i = 0; i < nall; i++) mask[i] &= ~activatedBit;
-
   // Every rank holds the centres of all frozen particles, which do not move,
   // and the same box of the mesh: all decide alike.
   double lo[3], hi[3];
@@ -230,7 +219,7 @@ void FixActiveZoneMesh::post_integrate()
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++) {
     if ((mask[i] & frozenBit) && withinReach(lo, hi, x[i], batchDistance))
-      mask[i] = (mask[i] & ~frozenBit) | groupbit | activatedBit;
+      mask[i] = (mask[i] & ~frozenBit) | groupbit;
   }
   size_t kept = 0;
   for (size_t k = 0; k < entries; k += 3) {
@@ -241,13 +230,8 @@ void FixActiveZoneMesh::post_integrate()
   frozenCentres.resize(kept);
 
   // Rebuilt in this step (decide() follows post_integrate): the new pairs
-  // are computed at once, and borders carry the new masks to the ghosts.
+  // and bonds are computed at once, and borders carry the new masks to the ghosts.
   next_reneighbor = update->ntimestep;
-  FixParallelBondCreate *bonds =
-      static_cast<FixParallelBondCreate *>(modify->find_fix_style("parallel_bond/create", 0));
-  // Only pairs of two unmoved atoms (just activated, or still frozen) get their bond back: an
-  // atom active before has moved, and a pair it forms now was not bonded at the bonding step.
-  if (bonds) bonds->restoreDormantBonds(activatedBit | frozenBit);
 }
 
 double FixActiveZoneMesh::compute_vector(int n)

@@ -30,6 +30,8 @@ class FixActiveZoneMesh : public Fix {
   void setup_pre_exchange();
   void post_integrate();
   double compute_vector(int);
+  // Mask bit of the frozen particles (frozen_group).
+  int frozenGroupBit() const { return frozenBit; }
 
  private:
   class FixMeshSurface *findMesh() const;
@@ -40,7 +42,6 @@ class FixActiveZoneMesh : public Fix {
   std::string meshId;
   double activationDistance;  // L (m), from the particle centre to the tool's box
   int frozenBit;              // mask bit of frozen_group
-  int activatedBit;           // mask bit of the atoms activated in the current step
   class FixMeshSurface *meshFix;
   bool frozeOnce;             // the zone is set once, in the first run; later runs only activate
   // x, y, z of every frozen particle of all ranks, the same list on each.

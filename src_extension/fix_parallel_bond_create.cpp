@@ -10,8 +10,9 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "fix_active_zone_mesh.h"
 #include "force.h"
-#include "memory.h"
+#include "modify.h"
 #include "pair_gran.h"
 #include "soil_arguments.h"
 #include "update.h"
@@ -45,9 +46,9 @@ double parseNumber(Error *error, const char *keyword, const char *text)
 
 FixParallelBondCreate::FixParallelBondCreate(LAMMPS *lmp, int narg, char **arg)
   : Fix(lmp, narg, arg), gapFraction(0.0), creationDone(false), creationPass(false),
-    dormantGroupBit(0), logging(false), modelParameters(NULL), modelTypes(0), forcePasses(0),
+    logging(false), modelParameters(NULL), modelTypes(0), forcePasses(0),
     totalsPass(-1), logRowsKept(-1), restartTimeOffset(0.0), restartTime(-1.0),
-    intactBondCount(NULL), brokenBondLog(NULL)
+    store(lmp), brokenBondLog(NULL)
 {
   for (int iarg = 3; iarg < narg; iarg += 2) {
     if (iarg + 1 >= narg)
@@ -80,10 +81,11 @@ FixParallelBondCreate::FixParallelBondCreate(LAMMPS *lmp, int narg, char **arg)
   size_peratom_cols = 0;
   peratom_freq = 1;
   restart_global = 1;
+  restart_peratom = 1;
 
   grow_arrays(atom->nmax);
   atom->add_callback(0);
-  std::fill(intactBondCount, intactBondCount + atom->nmax, 0.0);
+  atom->add_callback(1);
 
   // Opened at the first init(): read_restart's state (restart()) arrives after the constructor.
   logging = !logPath.empty();
@@ -92,13 +94,13 @@ FixParallelBondCreate::FixParallelBondCreate(LAMMPS *lmp, int narg, char **arg)
 FixParallelBondCreate::~FixParallelBondCreate()
 {
   atom->delete_callback(id, 0);
-  memory->destroy(intactBondCount);
+  atom->delete_callback(id, 1);
   if (brokenBondLog) fclose(brokenBondLog);
 }
 
 int FixParallelBondCreate::setmask()
 {
-  return POST_INTEGRATE | PRE_FORCE | END_OF_STEP;
+  return PRE_EXCHANGE | POST_INTEGRATE | PRE_FORCE | END_OF_STEP;
 }
 
 void FixParallelBondCreate::init()
@@ -110,6 +112,17 @@ void FixParallelBondCreate::init()
                       "'cohesion parallel_bond' or 'cohesion parallel_bond/soil'");
   if (modify->n_fixes_style("parallel_bond/create") > 1)
     error->all(FLERR, "Only one fix parallel_bond/create may be defined");
+  // A bond finds its partner atom by ID: the array map, as 'atom_modify map array' would set it
+  // (a restart file does not keep the map style).
+  if (!atom->map_style) {
+    atom->map_style = 1;
+    atom->map_init();
+    atom->map_set();
+  }
+  // Looked up every run: the zone may be defined or removed between runs.
+  const FixActiveZoneMesh *zone =
+      static_cast<FixActiveZoneMesh *>(modify->find_fix_style("active_zone/mesh", 0));
+  store.setRestingGroupBit(zone ? zone->frozenGroupBit() : 0);
   if (logging && comm->me == 0 && !brokenBondLog) openBrokenBondLog();
 }
 
@@ -164,6 +177,18 @@ void FixParallelBondCreate::setup_pre_force(int)
   }
 }
 
+// The bonds' newest state goes into their atoms' records before atoms change rank or index.
+void FixParallelBondCreate::setup_pre_exchange()
+{
+  pre_exchange();
+}
+
+void FixParallelBondCreate::pre_exchange()
+{
+  store.storeListInRecords();
+  comm->maxexchange_fix = std::max(comm->maxexchange_fix, store.largestPackedSize() + 1);
+}
+
 void FixParallelBondCreate::setup(int)
 {
   if (creationPass) creationDone = true;
@@ -178,7 +203,6 @@ void FixParallelBondCreate::post_integrate()
 
 void FixParallelBondCreate::end_of_step()
 {
-  dormantGroupBit = 0;
   if (update->ntimestep % kLogGatherInterval == 0) writeBrokenBondLog();
 }
 
@@ -206,6 +230,8 @@ void FixParallelBondCreate::checkFiniteMotion() const
 
 void FixParallelBondCreate::post_run()
 {
+  // Between runs commands may delete or reorder atoms.
+  store.storeListInRecords();
   writeBrokenBondLog();
 }
 
@@ -220,7 +246,6 @@ void FixParallelBondCreate::beginForcePass(const soilbond::BondParameters *param
   modelParameters = parameters;
   modelTypes = ntypes;
   forcePasses++;
-  std::fill(intactBondCount, intactBondCount + atom->nlocal, 0.0);
 }
 
 const soilbond::BondParameters &FixParallelBondCreate::bondParameters(int itype, int jtype) const
@@ -353,16 +378,56 @@ void FixParallelBondCreate::restart(char *buffer)
 
 void FixParallelBondCreate::grow_arrays(int nmax)
 {
-  memory->grow(intactBondCount, nmax, "parallel_bond/create:intactBondCount");
-  vector_atom = intactBondCount;
+  store.grow(nmax);
+  vector_atom = store.intactBondCounts();
 }
 
 void FixParallelBondCreate::copy_arrays(int i, int j, int)
 {
-  intactBondCount[j] = intactBondCount[i];
+  store.copy(i, j);
+}
+
+int FixParallelBondCreate::pack_exchange(int i, double *buffer)
+{
+  return store.pack(i, buffer);
+}
+
+int FixParallelBondCreate::unpack_exchange(int nlocal, double *buffer)
+{
+  return store.unpack(nlocal, buffer);
+}
+
+// LAMMPS' per-atom restart layout: each fix's values are led by their count, itself included.
+int FixParallelBondCreate::pack_restart(int i, double *buffer)
+{
+  store.storeListInRecords();
+  buffer[0] = store.packedSize(i) + 1;
+  return store.pack(i, buffer + 1) + 1;
+}
+
+void FixParallelBondCreate::unpack_restart(int nlocal, int nth)
+{
+  const double *values = atom->extra[nlocal];
+  int m = 0;
+  for (int k = 0; k < nth; k++) m += static_cast<int>(values[m]);
+  store.unpack(nlocal, values + m + 1);
+}
+
+int FixParallelBondCreate::size_restart(int i)
+{
+  return store.packedSize(i) + 1;
+}
+
+// Called on every rank while the file is written; the file keeps rank 0's value, which must hold
+// any atom's records.
+int FixParallelBondCreate::maxsize_restart()
+{
+  int local = store.largestPackedSize() + 1, global = 0;
+  MPI_Allreduce(&local, &global, 1, MPI_INT, MPI_MAX, world);
+  return global;
 }
 
 double FixParallelBondCreate::memory_usage()
 {
-  return atom->nmax * sizeof(double);
+  return store.memoryUsage();
 }

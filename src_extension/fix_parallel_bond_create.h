@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // fix parallel_bond/create: the explicit bonding step of a parallel-bond scene,
-// and the bond bookkeeping (counts for thermo, per-atom intact-bond count,
-// broken-bond log).
+// the bonds themselves (records that move with their atoms, parallel_bond_store.h)
+// and their bookkeeping (counts for thermo, per-atom intact-bond count, broken-bond log).
 
 #ifdef FIX_CLASS
 
@@ -19,6 +19,7 @@ FixStyle(parallel_bond/create,FixParallelBondCreate)
 #include "atom.h"
 #include "fix.h"
 #include "parallel_bond_kernel.h"
+#include "parallel_bond_store.h"
 
 namespace LAMMPS_NS {
 
@@ -34,6 +35,8 @@ class FixParallelBondCreate : public Fix {
   void init();
   void setup_pre_force(int);
   void setup(int);
+  void setup_pre_exchange();
+  void pre_exchange();
   void post_integrate();
   void end_of_step();
   void post_run();
@@ -42,35 +45,32 @@ class FixParallelBondCreate : public Fix {
   void restart(char *);
   void grow_arrays(int);
   void copy_arrays(int, int, int);
+  int pack_exchange(int, double *);
+  int unpack_exchange(int, double *);
+  int pack_restart(int, double *);
+  void unpack_restart(int, int);
+  int size_restart(int);
+  int maxsize_restart();
   double memory_usage();
 
   // --- for other fixes -------------------------------------------------------
-  // In this step's force computation, pairs that hold no bond state and whose two atoms both
-  // have a bit of groupbits in their mask get the bond the bonding step gave them: zero load at
-  // the current distance, within the bonding gap, not counted as created. For a fix that dropped
-  // the pairs of atoms that have not moved since bonding and names exactly those atoms
-  // (fix active_zone/mesh). Cleared at the end of the step.
-  void restoreDormantBonds(int groupbits) { dormantGroupBit |= groupbits; }
   // Bond radius multiplier, stiffnesses and strengths of a type pair, as the model uses them
   // (valid once a force computation has run). With strength scatter a bond's own strengths are
-  // these times its factor, in the contact history (offset "parallel_bond_strength_factor").
+  // these times its factor (ParallelBondStore::strengthFactor).
   const soilbond::BondParameters &bondParameters(int itype, int jtype) const;
+  // The bonds, and the list of them the last force computation advanced.
+  ParallelBondStore &bondStore() { return store; }
 
   // --- called by the parallel-bond cohesion model ---------------------------
   // True during the one force computation in which bonds are created.
   bool creatingBonds() const { return creationPass; }
-  int dormantBondGroupBit() const { return dormantGroupBit; }
+  // True until that force computation has run (it is kept in restart files).
+  bool bondsToCreate() const { return !creationDone; }
   bool bondable(int i, int j) const;
   // Largest surface gap bonded at creation, relative to r_i + r_j (-).
   double bondingGap() const { return gapFraction; }
   // Start of a force computation: the model's per-type-pair parameters, and a new count.
   void beginForcePass(const soilbond::BondParameters *parameters, int ntypes);
-  void countIntactBond(int i, int j)
-  {
-    const int nlocal = atom->nlocal;
-    if (i < nlocal) intactBondCount[i] += 1.0;
-    if (j < nlocal) intactBondCount[j] += 1.0;
-  }
   // Called only on the rank that owns the lower-tag atom of the pair.
   void recordCreatedBond() { localCounts[CREATED] += 1.0; }
   void recordBrokenBond(soilbond::BreakMode mode, int tagA, int tagB, const double *centre,
@@ -93,7 +93,6 @@ class FixParallelBondCreate : public Fix {
   double gapFraction;      // G: bond pairs whose surface gap < G (r_i + r_j)
   bool creationDone;       // bonds were created once; never again (kept in restarts)
   bool creationPass;
-  int dormantGroupBit;     // see restoreDormantBonds
   bool logging;            // a broken-bond log was asked for (the same on every rank)
   const soilbond::BondParameters *modelParameters;  // (ntypes+1)^2, the model's
   int modelTypes;
@@ -106,7 +105,7 @@ class FixParallelBondCreate : public Fix {
   double restartedCounts[COUNT_SIZE];  // totals carried over from a restart file
   double restartTimeOffset;             // (s) read_restart does not restore the time
   double restartTime;                   // (s) time of the restart file; < 0: none pending
-  double *intactBondCount;              // per-atom, f_ID in dump custom
+  ParallelBondStore store;
   std::vector<BrokenBond> brokenBonds;  // this rank's breaks since the last write
   FILE *brokenBondLog;
 };

@@ -11,8 +11,7 @@
 #include "fix_parallel_bond_create.h"
 #include "force.h"
 #include "modify.h"
-#include "neigh_list.h"
-#include "pair_gran_proxy.h"
+#include "pair_gran.h"
 #include "parallel_bond_kernel.h"
 #include "soil_arguments.h"
 #include "update.h"
@@ -52,7 +51,7 @@ std::string baseName(const std::string &path)
 }  // namespace
 
 FixParallelBondVtk::FixParallelBondVtk(LAMMPS *lmp, int narg, char **arg)
-  : Fix(lmp, narg, arg), pair(NULL), bondFix(NULL), historyOffset(-1), strengthFactorOffset(-1)
+  : Fix(lmp, narg, arg), pair(NULL), bondFix(NULL)
 {
   if (narg != 5) {
     char message[256];
@@ -83,12 +82,9 @@ void FixParallelBondVtk::init()
   if (!pair || !bondFix)
     error->all(FLERR, "fix parallel_bond/vtk needs pair_style gran with 'cohesion parallel_bond' "
                       "or 'cohesion parallel_bond/soil', and fix parallel_bond/create");
-  // The cohesion model publishes where its state lies in the pair's history.
-  historyOffset = static_cast<PairGranProxy *>(pair)->get_history_offset("parallel_bond");
-  strengthFactorOffset =
-      static_cast<PairGranProxy *>(pair)->get_history_offset("parallel_bond_strength_factor");
-  if (historyOffset < 0)
-    error->all(FLERR, "fix parallel_bond/vtk: the pair style has no parallel-bond history");
+  if (!(pair->contact_match("cohesion", "parallel_bond") ||
+        pair->contact_match("cohesion", "parallel_bond/soil")))
+    error->all(FLERR, "fix parallel_bond/vtk: the pair style has no parallel-bond cohesion model");
 }
 
 void FixParallelBondVtk::setup(int)
@@ -109,15 +105,11 @@ void FixParallelBondVtk::end_of_step()
   if (comm->me == 0) writeCollection();
 }
 
-// Walks this rank's granular neighbour list, whose contact history holds each pair's bond
-// state after the step's force computation. With newton off a pair across two ranks is in
-// both lists: the rank owning the lower-tag atom writes it.
+// The bonds the step's force computation advanced. A bond between two ranks is listed on both:
+// the rank owning the lower-ID atom writes it.
 void FixParallelBondVtk::collectBonds(std::vector<BondLine> &lines)
 {
-  NeighList *list = pair->list;
-  double **firstHistory = pair->listgranhistory ? pair->listgranhistory->firstdouble : NULL;
-  if (!list || !firstHistory) return;
-  const int dnum = pair->dnum();
+  ParallelBondStore &store = bondFix->bondStore();
   const int nlocal = atom->nlocal;
   const int *tag = atom->tag;
   const int *type = atom->type;
@@ -125,40 +117,30 @@ void FixParallelBondVtk::collectBonds(std::vector<BondLine> &lines)
   double **x = atom->x;
   const double *radius = atom->radius;
 
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *neighbours = list->firstneigh[i];
-    const double *history = firstHistory[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = neighbours[jj] & NEIGHMASK;
-      const soilbond::BondState state =
-          soilbond::BondState::fromHistory(history + dnum * jj + historyOffset);
-      if (state.status != soilbond::BondStatus::Intact) continue;
-      const int a = tag[i] < tag[j] ? i : j, b = a == i ? j : i;
-      if (a >= nlocal || !(mask[a] & groupbit) || !(mask[b] & groupbit)) continue;
-
-      const soilbond::BondParameters &p = bondFix->bondParameters(type[a], type[b]);
-      const soilbond::BondGeometry geometry =
-          soilbond::makeBondGeometry(p.bondRadiusMultiplier, radius[a], radius[b]);
-      const soilbond::RimStresses stress = soilbond::rimStresses(state, geometry);
-      const double factor =
-          strengthFactorOffset >= 0 ? history[dnum * jj + strengthFactorOffset] : 1.0;
-      // Compression does not fail a bond (σ ratio 0); it raises the Mohr–Coulomb τ̄_c.
-      const double shearStrength = factor * p.strength.bondShearStrength +
-                                   std::max(0.0, -stress.axial) * p.strength.bondShearFriction;
-      BondLine line;
-      line.tagA = tag[a];
-      line.tagB = tag[b];
-      std::copy(x[a], x[a] + 3, line.pointA);
-      std::copy(x[b], x[b] + 3, line.pointB);
-      line.normalForce = -state.normalForce;
-      line.shearForce = soilbond::norm(state.shearForce);
-      line.sigmaRatio =
-          std::max(0.0, stress.axial + stress.bending) / (factor * p.strength.bondNormalStrength);
-      line.tauRatio = (stress.shear + stress.twist) / shearStrength;
-      line.strengthFactor = factor;
-      lines.push_back(line);
-    }
+  for (size_t k = 0; k < store.size(); k++) {
+    const int a = store.bond(k).a, b = store.bond(k).b;
+    if (!store.intact(k) || a >= nlocal || !(mask[a] & groupbit) || !(mask[b] & groupbit)) continue;
+    const soilbond::BondState state = soilbond::BondState::fromHistory(store.state(k));
+    const soilbond::BondParameters &p = bondFix->bondParameters(type[a], type[b]);
+    const soilbond::BondGeometry geometry =
+        soilbond::makeBondGeometry(p.bondRadiusMultiplier, radius[a], radius[b]);
+    const soilbond::RimStresses stress = soilbond::rimStresses(state, geometry);
+    const double factor = store.strengthFactor(k);
+    // Compression does not fail a bond (σ ratio 0); it raises the Mohr–Coulomb τ̄_c.
+    const double shearStrength = factor * p.strength.bondShearStrength +
+                                 std::max(0.0, -stress.axial) * p.strength.bondShearFriction;
+    BondLine line;
+    line.tagA = tag[a];
+    line.tagB = tag[b];
+    std::copy(x[a], x[a] + 3, line.pointA);
+    std::copy(x[b], x[b] + 3, line.pointB);
+    line.normalForce = -state.normalForce;
+    line.shearForce = soilbond::norm(state.shearForce);
+    line.sigmaRatio =
+        std::max(0.0, stress.axial + stress.bending) / (factor * p.strength.bondNormalStrength);
+    line.tauRatio = (stress.shear + stress.twist) / shearStrength;
+    line.strengthFactor = factor;
+    lines.push_back(line);
   }
 }
 

@@ -45,8 +45,6 @@ class FixParallelBondVtk : public Fix {
   std::string prefix;               // path prefix of every file written
   class PairGran *pair;
   class FixParallelBondCreate *bondFix;
-  int historyOffset;                // of the bond state in the pair's contact history
-  int strengthFactorOffset;         // of the bond's strength factor; -1: no strength scatter
   std::vector<double> writtenTimes; // (s) of the frames so far, with their steps below
   std::vector<int> writtenSteps;
 };

@@ -39,23 +39,14 @@ class ParallelBondCohesion : public CohesionModelBase {
   ParallelBondCohesion(LAMMPS *lmp, IContactHistorySetup *hsetup, ContactModelBase *cmb,
                        StrengthSource source, const char *modelName)
     : CohesionModelBase(lmp, hsetup, cmb), strengthSource(source), modelName(modelName),
-      isWall(cmb->is_wall()), historyOffset(-1), bending(true), twisting(true),
+      isWall(cmb->is_wall()), bending(true), twisting(true),
       criticalTimeStepError(true), breakAtReach(false), tensionCutoff(true), mohrCoulomb(false),
       scatterCovSetting(0.0), weibullModulusSetting(0.0), scatterSeedSetting(0.0),
-      scatter(soilbond::StrengthScatterParameters()), strengthFactorSlot(-1),
-      ntypes(0), applyForces(true), bondFix(NULL), creating(false), dormantGroupBit(0),
-      reachGuardSq(0.0),
+      scatter(soilbond::StrengthScatterParameters()),
+      ntypes(0), applyForces(true), bondFix(NULL), creating(false), bondReach(1.0), maxRadius(0.0), reachGuardSq(0.0),
+      strengthFactorsChecked(false),
       stepTime(0.0)
   {
-    if (isWall) return;  // bonds join particles only: no wall history
-    // Stored in the frame of the lower-tag atom, so no entry flips with pair order.
-    historyOffset = hsetup->add_history_value("parallelBondStatus", "0");
-    for (int k = 1; k < soilbond::BondState::kHistorySize; k++) {
-      char name[64];
-      snprintf(name, sizeof(name), "parallelBondState%d", k);
-      hsetup->add_history_value(name, "0");
-    }
-    cmb->add_history_offset("parallel_bond", historyOffset);
   }
 
   void registerSettings(Settings &settings)
@@ -74,8 +65,7 @@ class ParallelBondCohesion : public CohesionModelBase {
     }
   }
 
-  // The strength factor gets its history value only with scatter on: off stores and moves nothing.
-  void postSettings(IContactHistorySetup *hsetup, ContactModelBase *cmb)
+  void postSettings(IContactHistorySetup *, ContactModelBase *)
   {
     if (isWall) return;
     if (scatterCovSetting != 0.0 && weibullModulusSetting != 0.0)
@@ -90,10 +80,6 @@ class ParallelBondCohesion : public CohesionModelBase {
     scatter.seed = integralSeed ? static_cast<long>(scatterSeedSetting) : 0;
     const char *problem = soilbond::validateStrengthScatter(scatter);
     if (problem) failSetting(problem);
-    if (scatter.distribution == soilbond::StrengthScatter::None) return;
-    const int offset = hsetup->add_history_value("parallelBondStrengthFactor", "0");
-    cmb->add_history_offset("parallel_bond_strength_factor", offset);
-    strengthFactorSlot = offset - historyOffset;
   }
 
   void connectToProperties(PropertyRegistry &registry)
@@ -133,6 +119,7 @@ class ParallelBondCohesion : public CohesionModelBase {
       }
     registerReach();
     checkTimeStep();
+    strengthFactorsChecked = false;
   }
 
   void beginPass(SurfacesIntersectData &sidata, ForceData &, ForceData &)
@@ -145,28 +132,25 @@ class ParallelBondCohesion : public CohesionModelBase {
     bondFix = static_cast<FixParallelBondCreate *>(
         modify->find_fix_style("parallel_bond/create", 0));
     creating = bondFix && bondFix->creatingBonds();
-    dormantGroupBit = bondFix ? bondFix->dormantBondGroupBit() : 0;
     if (bondFix) bondFix->beginForcePass(&parameters[0], ntypes);
-    pendingBonds.clear();
     applyForces = sidata.computeflag;
-    // LIGGGHTS calls the model only for pairs closer than contact_distance_factor (r_i + r_j), and
-    // keeps their history at a rebuild only there: an intact bond must stay well inside.
-    const double reach = 1.0 + kReachGuardFraction * (neighbor->contactDistanceFactor - 1.0);
-    reachGuardSq = reach * reach;
     // Setup passes (shearupdate 0) recompute loads without advancing the bond.
     stepTime = sidata.shearupdate ? update->dt : 0.0;
   }
 
-  // The pair loop only collected the intact bonds; they are advanced here, one after another
-  // in a tight loop, so that the processor overlaps the long chain of one bond (square root,
-  // divisions) with the next one's instead of waiting for it inside LIGGGHTS' pair loop.
+  // The bonds are not in LIGGGHTS' pair loop, which only creates them: they are advanced here,
+  // from the fix's list, in a tight loop over contiguous state.
   void endPass(SurfacesIntersectData &, ForceData &, ForceData &)
   {
-    if (isWall || pendingBonds.empty()) return;
-    if (strengthFactorSlot >= 0)
-      advancePendingBondsWithScatter<true>();
+    if (isWall || !bondFix) return;
+    ParallelBondStore &store = bondFix->bondStore();
+    store.prepareList();
+    if (!strengthFactorsChecked) checkStrengthFactors(store);
+    if (store.size() == 0) return;
+    if (scatter.distribution != soilbond::StrengthScatter::None)
+      advanceBondsWithScatter<true>(store);
     else
-      advancePendingBondsWithScatter<false>();
+      advanceBondsWithScatter<false>(store);
   }
 
   void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &iForces, ForceData &jForces)
@@ -182,14 +166,6 @@ class ParallelBondCohesion : public CohesionModelBase {
   }
 
  private:
-  // An intact bond met in the pair loop, advanced in endPass. A is the lower-tag atom.
-  struct PendingBond {
-    double *history;
-    int *contactFlags;
-    int a, b;  // local or ghost indices
-    int itype, jtype;
-  };
-
   soilbond::BondParameters &pairParameters(int a, int b)
   {
     return parameters[a * (ntypes + 1) + b];
@@ -296,7 +272,7 @@ class ParallelBondCohesion : public CohesionModelBase {
   }
 
   // Stops the run, or breaks the bond when asked to (break_at_reach on), before an intact bond
-  // leaves the distance within which LIGGGHTS still calls the model for its pair.
+  // leaves the distance within which its partner is a ghost atom on every rank.
   void breakOrStopAtReach(double distanceSq, double radiusSum, const soilbond::BondGeometry &geometry,
                           soilbond::BondState &state, soilbond::BondLoads &loads, int a, int b)
   {
@@ -310,14 +286,15 @@ class ParallelBondCohesion : public CohesionModelBase {
       soilbond::breakBond(state);
       return;
     }
+    const double neededReach = 1.0 + 1.5 * (stretchRatio - 1.0) / kReachGuardFraction;
     char message[512];
     snprintf(message, sizeof(message),
              "%s: the intact bond between atoms %d and %d is stretched to %.6g x (r_i + r_j), "
-             "near the %.6g x the neighbour list keeps for it (contact_distance_factor %.6g): "
-             "use 'neigh_modify contact_distance_factor %.3g' (a larger neighbor skin does not "
-             "help), or the setting 'break_at_reach on' to break such bonds as mode reach",
+             "near the %.6g x within which its partner is found on every MPI rank (ghost cutoff "
+             "%.6g m): use 'communicate single vel yes cutoff %.3g' (m), or the setting "
+             "'break_at_reach on' to break such bonds as mode reach",
              modelName, atom->tag[a], atom->tag[b], stretchRatio, std::sqrt(reachGuardSq),
-             neighbor->contactDistanceFactor, 1.0 + 1.5 * (stretchRatio - 1.0) / kReachGuardFraction);
+             comm->cutghostuser, neededReach * 2.0 * maxRadius + neighbor->skin);
     error->one(FLERR, message);
   }
 
@@ -346,17 +323,23 @@ class ParallelBondCohesion : public CohesionModelBase {
     return true;
   }
 
-  // Widens LIGGGHTS' contact distance factor to the furthest an intact bond reaches: created at up
-  // to (1 + G)(r_i + r_j), stretched until the axial stress alone breaks it (σ̄_c/k̄_n, times the
-  // scatter's high strength factor), relative to the smallest pair, but never more than
-  // kMaxStretchAllowance: a bond that still stretches further meets the run-time guard in
-  // advancePendingBonds instead of widening every pair's reach.
+  // The furthest an intact bond reaches, relative to r_i + r_j: created at up to (1 + G)(r_i + r_j),
+  // stretched until the axial stress alone breaks it (σ̄_c/k̄_n, times the scatter's high strength
+  // factor), relative to the smallest pair, but never more than kMaxStretchAllowance: a bond that
+  // still stretches further meets the run-time guard in advanceBonds. A bond's partner must be a
+  // ghost on every rank that owns the other atom, so the ghost cutoff is raised to the reach of
+  // the largest pair; the pairs' contact distance is widened only for the bonding pass.
   void registerReach()
   {
-    double minRadius = 1e300;
-    for (int i = 0; i < atom->nlocal; i++) minRadius = std::min(minRadius, atom->radius[i]);
-    MPI_Allreduce(MPI_IN_PLACE, &minRadius, 1, MPI_DOUBLE, MPI_MIN, world);
-    if (minRadius >= 1e300) return;  // no particles yet: registered again at the next run
+    double radiusRange[2] = {1e300, 1e300};  // smallest radius, minus the largest
+    for (int i = 0; i < atom->nlocal; i++) {
+      radiusRange[0] = std::min(radiusRange[0], atom->radius[i]);
+      radiusRange[1] = std::min(radiusRange[1], -atom->radius[i]);
+    }
+    MPI_Allreduce(MPI_IN_PLACE, radiusRange, 2, MPI_DOUBLE, MPI_MIN, world);
+    if (radiusRange[0] >= 1e300) return;  // no particles yet: registered again at the next run
+    const double minRadius = radiusRange[0];
+    maxRadius = -radiusRange[1];
     double stretchAllowance = 0.0;
     for (int a = 1; a <= ntypes; a++)
       for (int b = 1; b <= ntypes; b++)
@@ -367,9 +350,27 @@ class ParallelBondCohesion : public CohesionModelBase {
     const FixParallelBondCreate *fix = static_cast<FixParallelBondCreate *>(
         modify->find_fix_style("parallel_bond/create", 0));
     const double gap = fix ? fix->bondingGap() : 0.0;
-    // 20 % margin: the guard sits at kReachGuardFraction of the widening, beyond any bond that
-    // the kernel has not already broken in tension.
-    neighbor->register_contact_dist_factor(1.0 + 1.2 * (gap + stretchAllowance) + 1e-3);
+    // LIGGGHTS calls the model only for pairs closer than contact_distance_factor (r_i + r_j).
+    if (fix && fix->bondsToCreate()) neighbor->register_contact_dist_factor(1.0 + gap + 1e-3);
+    // 20 % margin: the guard sits at kReachGuardFraction of it, beyond any bond that the kernel
+    // has not already broken in tension. A larger ghost cutoff given by the user lets bonds reach
+    // further.
+    bondReach = 1.0 + 1.2 * (gap + stretchAllowance) + 1e-3;
+    const double cutoff = bondReach * 2.0 * maxRadius + neighbor->skin;
+    if (comm->cutghostuser < cutoff)
+      comm->cutghostuser = cutoff;
+    else
+      bondReach = (comm->cutghostuser - neighbor->skin) / (2.0 * maxRadius);
+    const double guard = 1.0 + kReachGuardFraction * (bondReach - 1.0);
+    reachGuardSq = guard * guard;
+    if (comm->me == 0) {
+      char message[256];
+      snprintf(message, sizeof(message),
+               "%s: bonds reach %.6g x (r_i + r_j), guarded at %.6g x; ghost cutoff %.6g m\n", modelName,
+               bondReach, guard, comm->cutghostuser);
+      if (screen) fputs(message, screen);
+      if (logfile) fputs(message, logfile);
+    }
   }
 
   // Critical time step over every particle's own bonded twin (same radius, mass, type pair
@@ -425,39 +426,26 @@ class ParallelBondCohesion : public CohesionModelBase {
       error->warning(FLERR, message);
   }
 
-  // Called for every pair LIGGGHTS finds within the contact distance: notes the intact bonds (and
-  // creates the new ones) for endPass.
+  // Called for every pair LIGGGHTS finds within the contact distance: the bonding pass creates
+  // the pair's bond there. Bonds are advanced in endPass, from their own list.
   void updateBond(SurfacesCloseData &data, ForceData &, ForceData &)
   {
-    if (isWall) return;
-    double *history = data.contact_history + historyOffset;
-    const double status = history[soilbond::kHistoryStatus];
-    if (status != static_cast<double>(soilbond::BondStatus::Intact)) {
-      if (status == static_cast<double>(soilbond::BondStatus::Broken)) return;
-      if (!creating && !dormantGroupBit) return;
-      if (!createsBond(data)) return;
-      createBondAt(data, history);
-    }
+    if (isWall || !creating || !createsBond(data)) return;
     const int *tag = atom->tag;
-    // The lower tag is A on every rank, so ranks sharing a bond agree bit for bit.
-    const bool iIsA = tag[data.i] < tag[data.j];
-    const PendingBond pending = {history, data.contact_flags, iIsA ? data.i : data.j,
-                                 iIsA ? data.j : data.i, data.itype, data.jtype};
-    pendingBonds.push_back(pending);
-    // Keeps the pair's history through neighbour-list rebuilds.
-    if (data.contact_flags) *data.contact_flags |= CONTACT_COHESION_MODEL;
-  }
-
-  void createBondAt(const SurfacesCloseData &data, double *history)
-  {
-    const int *tag = atom->tag;
+    ParallelBondStore &store = bondFix->bondStore();
+    // A pair is met once on each rank that owns one of its atoms (newton off): i is owned.
+    if (store.holdsBond(data.i, tag[data.j])) return;
     const int a = tag[data.i] < tag[data.j] ? data.i : data.j;
     const int b = a == data.i ? data.j : data.i;
-    soilbond::createBond(kinematics(a), kinematics(b)).toHistory(history);
-    // A pure function of the IDs: the same on every rank, and again for a restored dormant bond.
-    if (strengthFactorSlot >= 0)
-      history[strengthFactorSlot] = soilbond::bondStrengthFactor(scatter, tag[a], tag[b]);
-    if (creating && a < atom->nlocal) bondFix->recordCreatedBond();
+    const soilbond::BondState state = soilbond::createBond(kinematics(a), kinematics(b));
+    // A pure function of the IDs: every rank draws the same factor for the bond.
+    const double factor = scatter.distribution != soilbond::StrengthScatter::None
+                              ? soilbond::bondStrengthFactor(scatter, tag[a], tag[b])
+                              : 1.0;
+    const int nlocal = atom->nlocal;
+    if (a < nlocal) store.addBond(a, tag[b], factor, state);
+    if (b < nlocal) store.addBond(b, tag[a], factor, state);
+    if (a < nlocal) bondFix->recordCreatedBond();
   }
 
   soilbond::ParticleKinematics kinematics(int i) const
@@ -467,57 +455,62 @@ class ParallelBondCohesion : public CohesionModelBase {
   }
 
   template <bool kScatter>
-  void advancePendingBondsWithScatter()
+  void advanceBondsWithScatter(ParallelBondStore &store)
   {
     if (bending)
-      twisting ? advancePendingBonds<true, true, kScatter>() : advancePendingBonds<true, false, kScatter>();
+      twisting ? advanceBonds<true, true, kScatter>(store) : advanceBonds<true, false, kScatter>(store);
     else
-      twisting ? advancePendingBonds<false, true, kScatter>() : advancePendingBonds<false, false, kScatter>();
+      twisting ? advanceBonds<false, true, kScatter>(store) : advanceBonds<false, false, kScatter>(store);
   }
 
-  // The intact bonds in batches: gathered into the kernel's structure of arrays, advanced in SIMD
-  // lanes, then stored and applied one by one; breaks, non-finite input and the reach guard take
-  // the one-bond path.
+  // The intact bonds of the list in batches: gathered into the kernel's structure of arrays,
+  // advanced in SIMD lanes, then stored and applied one by one; breaks, non-finite input and the
+  // reach guard take the one-bond path.
   template <bool kBending, bool kTwisting, bool kScatter>
-  void advancePendingBonds()
+  void advanceBonds(ParallelBondStore &store)
   {
     PairGran *pair = static_cast<PairGran *>(force->pair);
     // Loop invariants in locals: the stores into double arrays below may alias double members.
     double **x = atom->x, **v = atom->v, **omega = atom->omega, *radius = atom->radius;
     double **f = atom->f, **torque = atom->torque;
+    const int *type = atom->type;
     const int nlocal = atom->nlocal;
     const double dt = stepTime, guardSq = reachGuardSq;
-    const int factorSlot = strengthFactorSlot;
     const soilbond::BondParameters *typePairs = &parameters[0];
     const int typeStride = ntypes + 1;
     const bool applying = applyForces, tallying = applyForces && pair->evflag;
-    const size_t total = pendingBonds.size();
-    for (size_t first = 0; first < total; first += soilbond::BondBatch::kCapacity) {
-      const int count = static_cast<int>(std::min<size_t>(soilbond::BondBatch::kCapacity, total - first));
-      const PendingBond *bonds = &pendingBonds[first];
-      for (int lane = 0; lane < count; lane++) {
-        const PendingBond &bond = bonds[lane];
+    const size_t total = store.size();
+    size_t laneBond[soilbond::BondBatch::kCapacity];
+    size_t next = 0;
+    while (next < total) {
+      int count = 0;
+      for (; next < total && count < soilbond::BondBatch::kCapacity; next++) {
+        if (!store.intact(next)) continue;
+        const ParallelBondStore::Bond &bond = store.bond(next);
         const int a = bond.a, b = bond.b;
         const soilbond::ParticleKinematics kinematicsA = {x[a], v[a], omega[a], radius[a]};
         const soilbond::ParticleKinematics kinematicsB = {x[b], v[b], omega[b], radius[b]};
         // Without scatter the constant 1: the kernel's strength products fold away.
-        batch.setLane(lane, kinematicsA, kinematicsB, typePairs[bond.itype * typeStride + bond.jtype],
-                      soilbond::BondState::fromHistory(bond.history), kScatter ? bond.history[factorSlot] : 1.0);
+        batch.setLane(count, kinematicsA, kinematicsB, typePairs[type[a] * typeStride + type[b]],
+                      soilbond::BondState::fromHistory(store.state(next)),
+                      kScatter ? store.strengthFactor(next) : 1.0);
+        laneBond[count++] = next;
       }
+      if (count == 0) break;
       soilbond::advanceBondBatch<kBending, kTwisting>(batch, count, dt);
       for (int lane = 0; lane < count; lane++) {
-        const PendingBond &bond = bonds[lane];
+        const size_t k = laneBond[lane];
+        const ParallelBondStore::Bond &bond = store.bond(k);
         const int a = bond.a, b = bond.b;
         const double radiusSum = radius[a] + radius[b];
         const bool beyondReach = batch.distanceSq(lane) > guardSq * radiusSum * radiusSum;
         if (!batch.holds(lane) || beyondReach) {
-          finishBondInLane(lane, bond, kScatter ? bond.history[factorSlot] : 1.0, beyondReach);
+          finishBondInLane(lane, store, k, kScatter ? store.strengthFactor(k) : 1.0, beyondReach);
           continue;
         }
-        batch.storeIntactState(lane, bond.history);
-        if (bondFix) bondFix->countIntactBond(a, b);
+        batch.storeIntactState(lane, store.state(k));
         if (!applying) continue;
-        // newton off: each rank adds the pair's forces to its own atoms only.
+        // newton off: each rank adds the bond's forces to its own atoms only.
         if (a < nlocal) {
           const double relax = pair->relax(a);
           for (int d = 0; d < 3; d++) {
@@ -541,11 +534,12 @@ class ParallelBondCohesion : public CohesionModelBase {
 
   // A lane whose bond did not simply hold: it broke, met the reach guard (beyondReach), or had
   // non-finite input. A bond the kernel broke in tension never meets the guard.
-  SOILBOND_COLD void finishBondInLane(int lane, const PendingBond &bond, double strengthFactor, bool beyondReach)
+  SOILBOND_COLD void finishBondInLane(int lane, ParallelBondStore &store, size_t k, double strengthFactor,
+                                      bool beyondReach)
   {
-    const int a = bond.a, b = bond.b;
+    const int a = store.bond(k).a, b = store.bond(k).b;
     const soilbond::ParticleKinematics kinematicsA = kinematics(a), kinematicsB = kinematics(b);
-    const soilbond::BondParameters &params = pairParameters(bond.itype, bond.jtype);
+    const soilbond::BondParameters &params = pairParameters(atom->type[a], atom->type[b]);
     const soilbond::BondGeometry geometry =
         soilbond::makeBondGeometry(params.bondRadiusMultiplier, kinematicsA.radius, kinematicsB.radius);
     soilbond::BondState state = batch.state(lane);
@@ -556,17 +550,41 @@ class ParallelBondCohesion : public CohesionModelBase {
       breakOrStopAtReach(batch.distanceSq(lane), kinematicsA.radius + kinematicsB.radius, geometry, state, loads,
                          a, b);
     // Broken here, by the kernel or at the reach: the other outcomes stopped the run above.
-    state.toHistory(bond.history);
-    if (bond.contactFlags) *bond.contactFlags &= ~CONTACT_COHESION_MODEL;
-    if (a < atom->nlocal && bondFix) recordBreak(loads, kinematicsA, kinematicsB, a, b);
+    store.breakBond(k, state);
+    if (a < atom->nlocal) recordBreak(loads, kinematicsA, kinematicsB, a, b);
   }
 
-  // A pair without bond state gets one in the bonding pass, or when both its atoms are among those
-  // that have not moved since bonding (dormant bonds restored); either way only within the gap.
+  // A bond keeps the strength factor it was created with (restart files carry it): at the first
+  // force computation of a run, every bond's factor must be the one the settings give it.
+  void checkStrengthFactors(ParallelBondStore &store)
+  {
+    strengthFactorsChecked = true;
+    const bool scattered = scatter.distribution != soilbond::StrengthScatter::None;
+    const int *tag = atom->tag;
+    int mismatch[2] = {0, 0};
+    for (size_t k = 0; k < store.size() && !mismatch[0]; k++) {
+      const int tagA = tag[store.bond(k).a], tagB = tag[store.bond(k).b];
+      const double expected = scattered ? soilbond::bondStrengthFactor(scatter, tagA, tagB) : 1.0;
+      if (store.strengthFactor(k) != expected) {
+        mismatch[0] = tagA;
+        mismatch[1] = tagB;
+      }
+    }
+    int any[2];
+    MPI_Allreduce(mismatch, any, 2, MPI_INT, MPI_MAX, world);
+    if (!any[0]) return;
+    char message[512];
+    snprintf(message, sizeof(message),
+             "%s: the bonds were created with other strength scatter settings (strength_scatter_cov, "
+             "strength_weibull_modulus, strength_scatter_seed) than this run's (the bond between "
+             "atoms %d and %d, for one): give the settings of the run that created them",
+             modelName, any[0], any[1]);
+    error->all(FLERR, message);
+  }
+
+  // In the bonding pass, a pair of the fix's group within the bonding gap.
   bool createsBond(const SurfacesCloseData &data) const
   {
-    if (!creating && !((atom->mask[data.i] & dormantGroupBit) && (atom->mask[data.j] & dormantGroupBit)))
-      return false;
     if (!bondFix->bondable(data.i, data.j)) return false;
     const double gapLimit = (1.0 + bondFix->bondingGap()) * data.radsum;
     return data.rsq <= gapLimit * gapLimit;
@@ -590,7 +608,7 @@ class ParallelBondCohesion : public CohesionModelBase {
                               loads.maxShearStress);
   }
 
-  // Guard at 90 % of the widened reach; a stretch allowance of at most 25 % of r_i + r_j (the
+  // Guard at 90 % of the bonds' reach; a stretch allowance of at most 25 % of r_i + r_j (the
   // fine soil's bonds stretch 15 % before they break in tension; "unbreakable" ones stay far less).
   static constexpr double kReachGuardFraction = 0.9;
   static constexpr double kMaxStretchAllowance = 0.25;
@@ -598,23 +616,22 @@ class ParallelBondCohesion : public CohesionModelBase {
   const StrengthSource strengthSource;
   const char *modelName;
   const bool isWall;
-  int historyOffset;
   bool bending, twisting;      // moment transmission (settings)
   bool criticalTimeStepError;  // off: a time step above critical only warns
   bool breakAtReach;           // on: a bond about to leave the reach breaks (mode reach), no error
   bool tensionCutoff, mohrCoulomb;  // strength rule of parallel_bond/soil
   double scatterCovSetting, weibullModulusSetting, scatterSeedSetting;  // settings as given
   soilbond::StrengthScatterParameters scatter;
-  int strengthFactorSlot;  // of the strength factor, relative to the bond state; -1: no scatter
   int ntypes;
   std::vector<soilbond::BondParameters> parameters;  // per type pair
-  std::vector<PendingBond> pendingBonds;
-  soilbond::BondBatch batch;  // the lanes of advancePendingBonds
+  soilbond::BondBatch batch;  // the lanes of advanceBonds
   bool applyForces;  // the pass adds forces (LIGGGHTS' computeflag)
   FixParallelBondCreate *bondFix;
   bool creating;
-  int dormantGroupBit;  // atoms unmoved since bonding whose bonds are restored now (0: none)
+  double bondReach;     // furthest an intact bond reaches, over r_i + r_j (-)
+  double maxRadius;     // of the largest particle (m)
   double reachGuardSq;  // (guard distance / (r_i + r_j))^2
+  bool strengthFactorsChecked;  // in this run
   double stepTime;      // dt of this pass (s); 0 in setup passes
 };
 

@@ -22,7 +22,7 @@ def test():
     workdir = decktest.run("bond_input.in", {}, "launcher")
     decktest.require(True, "the valid two-sphere deck runs")
     decktest.cleanup(workdir)
-    # The bonds' reach is the model's contact distance, guarded at run time: any skin will do.
+    # The bonds' reach is the ghost cutoff the model sets, guarded at run time: any skin will do.
     workdir = decktest.run("bond_input.in", {"skin": 1e-6}, "launcher")
     decktest.require(True, "a neighbour skin of 1e-6 m runs (no static reach rule)")
     decktest.cleanup(workdir)

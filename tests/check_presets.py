@@ -106,7 +106,7 @@ def check_bad_presets(workdir):
     shutil.copy(os.path.join(EXAMPLES, "coarse_soil", "soil.in"), os.path.join(copy, "coarse_soil"))
     open(os.path.join(copy, "coarse_soil", "presets.in"), "w").close()
     require_error(deck(os.path.join(workdir, "unmeasured"), examples_dir=copy, preset="converged"),
-                  "preset = converged has not been measured for this soil", "a preset presets.in does not give")
+                  "preset = converged is not available for this soil", "a preset presets.in does not give")
 
 
 def test():

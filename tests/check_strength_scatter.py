@@ -9,7 +9,8 @@ src_extension/README.md ("Strength scatter"), independently of the C++ code:
   block        the bonded block (decks/bonded_block.in) with scatter on: the same broken-bond log
                on 1, 2 and 4 ranks, other than without scatter; every logged break stress at
                least the bond's f times the strength; restarted (2 ranks, then 4) the same log,
-               so the factors came back from the restart file; read without scatter it stops
+               so the factors came back from the restart file; read without scatter or with
+               another seed it stops
   vtk          fix parallel_bond/vtk writes each intact bond's drawn factor (strength_factor)
   bad_input    out-of-range settings stop the run with a message naming the setting
 Usage: check_strength_scatter.py two_sphere|soil|block|vtk|bad_input"""
@@ -133,9 +134,12 @@ def check_block():
                      "restarted at step %d, before the first break (step %d), 2 ranks then 4: the "
                      "same log, the drawn factors restored" % (restart_step, first_break))
     first = decktest.run("bonded_block.in", dict(BLOCK_SCATTER, stage=1, restartStep=restart_step), "launcher", 1)
-    decktest.run("bonded_block.in", {"stage": 2, "scatterCov": 0}, "launcher", 1, workdir_from=first,
-                 expect_error="different contact history model")
-    decktest.require(True, "a restart file written with scatter, read without it, stops the run")
+    mismatch = "the bonds were created with other strength scatter settings"
+    for settings, what in (({"stage": 2, "scatterCov": 0}, "without scatter"),
+                           (dict(BLOCK_SCATTER, stage=2, scatterSeed=SEED + 1), "with another seed")):
+        decktest.run("bonded_block.in", settings, "launcher", 1, workdir_from=first, expect_error=mismatch)
+        decktest.require(True, "a restart file written with scatter, read %s, stops the run naming the "
+                               "settings" % what)
     decktest.cleanup(first)
 
 

@@ -4,6 +4,7 @@ foreach(subtest IN ITEMS tension shear bending twist oscillation no_reform momen
   soil_deck_test(parallel_bond.two_sphere_${subtest} check_two_sphere.py ${subtest})
 endforeach()
 soil_deck_test(parallel_bond.bonded_block_mpi_and_restart check_bonded_block.py)
+soil_deck_test(parallel_bond.migration check_bond_migration.py)
 soil_deck_test(parallel_bond.bad_input check_bond_input.py)
 soil_deck_test(parallel_bond.vtk_network check_bond_vtk.py)
 soil_deck_test(parallel_bond.critical_step check_critical_step.py)

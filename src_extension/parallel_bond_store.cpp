@@ -1,0 +1,237 @@
+// SPDX-License-Identifier: GPL-2.0-or-later
+#include "parallel_bond_store.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "pair_gran.h"
+
+using namespace LAMMPS_NS;
+
+ParallelBondStore::ParallelBondStore(LAMMPS *lmp)
+  : Pointers(lmp), nmax(0), capacity(0), stride(0), restingGroupBit(0), listCurrent(false),
+    listNeighbourBuild(-1)
+{
+}
+
+void ParallelBondStore::grow(int newNmax)
+{
+  nmax = newNmax;
+  records.resize(static_cast<size_t>(nmax) * stride);
+  count.resize(nmax, 0);
+  intactCount.resize(nmax, 0.0);
+}
+
+// Room for bondsPerAtom records on every atom of this rank: the rows are laid out again.
+void ParallelBondStore::reserve(int bondsPerAtom)
+{
+  if (bondsPerAtom <= capacity) return;
+  const int newCapacity = std::max(bondsPerAtom, capacity + capacity / 2);
+  const size_t newStride = static_cast<size_t>(newCapacity) * kRecordSize;
+  std::vector<double> laidOut(static_cast<size_t>(nmax) * newStride);
+  for (int i = 0; i < nmax; i++)
+    std::copy(records.begin() + i * stride, records.begin() + i * stride + count[i] * kRecordSize,
+              laidOut.begin() + i * newStride);
+  records.swap(laidOut);
+  capacity = newCapacity;
+  stride = newStride;
+}
+
+void ParallelBondStore::copy(int from, int to)
+{
+  std::copy(records.begin() + from * stride, records.begin() + from * stride + count[from] * kRecordSize,
+            records.begin() + to * stride);
+  count[to] = count[from];
+  intactCount[to] = intactCount[from];
+}
+
+int ParallelBondStore::pack(int i, double *buffer)
+{
+  buffer[0] = count[i];
+  std::copy(record(i, 0), record(i, 0) + count[i] * kRecordSize, buffer + 1);
+  return packedSize(i);
+}
+
+int ParallelBondStore::unpack(int i, const double *buffer)
+{
+  const int n = static_cast<int>(buffer[0]);
+  reserve(n);
+  std::copy(buffer + 1, buffer + 1 + n * kRecordSize, record(i, 0));
+  count[i] = n;
+  intactCount[i] = n;
+  return 1 + n * kRecordSize;
+}
+
+int ParallelBondStore::largestPackedSize() const
+{
+  int most = 0;
+  for (int i = 0; i < atom->nlocal; i++) most = std::max(most, count[i]);
+  return 1 + most * kRecordSize;
+}
+
+bool ParallelBondStore::holdsBond(int i, int partnerTag) const
+{
+  return findSlot(i, partnerTag) >= 0;
+}
+
+void ParallelBondStore::addBond(int i, int partnerTag, double strengthFactor, const soilbond::BondState &state)
+{
+  // The list's states go into the records first: the new record may lay the rows out again.
+  storeListInRecords();
+  reserve(count[i] + 1);
+  double *r = record(i, count[i]);
+  r[kPartner] = partnerTag;
+  r[kStrengthFactor] = strengthFactor;
+  state.toHistory(r + kState);
+  count[i]++;
+  intactCount[i] += 1.0;
+}
+
+int ParallelBondStore::findSlot(int i, int partnerTag) const
+{
+  const double *row = &records[static_cast<size_t>(i) * stride];
+  for (int s = 0; s < count[i]; s++)
+    if (row[s * kRecordSize + kPartner] == partnerTag) return s;
+  return -1;
+}
+
+int ParallelBondStore::slotOf(int i, int partnerTag)
+{
+  const int slot = findSlot(i, partnerTag);
+  if (slot >= 0) return slot;
+  char message[256];
+  snprintf(message, sizeof(message),
+           "fix parallel_bond/create: atom %d holds a bond with atom %d, which does not hold it",
+           partnerTag, atom->tag[i]);
+  error->one(FLERR, message);
+  return -1;
+}
+
+// Frozen particles do not move: bonds between two of them keep their state and cost nothing.
+bool ParallelBondStore::resting(int i, int j) const
+{
+  const int *mask = atom->mask;
+  return (mask[i] & restingGroupBit) && (mask[j] & restingGroupBit);
+}
+
+void ParallelBondStore::prepareList()
+{
+  if (listCurrent && listNeighbourBuild == neighbor->ncalls) return;
+  // Owned atoms keep their indices between neighbour builds, so the slots are still right.
+  storeListInRecords();
+  buildList();
+}
+
+// A bond between two owned atoms is listed once; one with a ghost is listed on each of the two
+// ranks, which compute it alike (the kernel's A is the lower-ID atom on both) and so break it on the
+// same step. The bonds come in the order LIGGGHTS' pair loop meets their pairs (the order in which
+// their forces add up on an atom, as when bonds were computed in that loop), then those whose pair
+// is not in the neighbour list.
+void ParallelBondStore::buildList()
+{
+  bonds.clear();
+  states.clear();
+  strengthFactors.clear();
+  listed.assign(static_cast<size_t>(atom->nlocal) * capacity, 0);
+  const PairGran *pair = static_cast<PairGran *>(force->pair_match("gran", 0));
+  const NeighList *neighbours = pair ? pair->list : NULL;
+  if (neighbours)
+    for (int ii = 0; ii < neighbours->inum; ii++) {
+      const int i = neighbours->ilist[ii];
+      if (!count[i]) continue;
+      const int *js = neighbours->firstneigh[i];
+      for (int jj = 0; jj < neighbours->numneigh[i]; jj++) {
+        const int j = js[jj] & NEIGHMASK;
+        const int slot = findSlot(i, atom->tag[j]);
+        if (slot >= 0) listBond(i, slot, j);
+      }
+    }
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    for (int s = 0; s < count[i]; s++) {
+      if (listed[static_cast<size_t>(i) * capacity + s]) continue;
+      const int partnerTag = static_cast<int>(record(i, s)[kPartner]);
+      const int j = atom->map(partnerTag);
+      if (j < 0) {
+        char message[512];
+        snprintf(message, sizeof(message),
+                 "fix parallel_bond/create: atom %d, bonded to atom %d, is neither owned by this "
+                 "rank nor within its ghost cutoff (%g m): it left the box (lost atoms) or was "
+                 "deleted, or the bond stretched beyond the reach the cohesion model set (raise it "
+                 "with 'communicate single vel yes cutoff C', C in m)",
+                 partnerTag, atom->tag[i], comm->cutghostuser);
+        error->one(FLERR, message);
+      }
+      listBond(i, s, j);
+    }
+  listCurrent = true;
+  listNeighbourBuild = neighbor->ncalls;
+}
+
+// Lists the bond of record slot on owned atom i with atom j, unless it is listed already (from j)
+// or rests.
+void ParallelBondStore::listBond(int i, int slot, int j)
+{
+  const int nlocal = atom->nlocal;
+  const int *tag = atom->tag;
+  if (listed[static_cast<size_t>(i) * capacity + slot] || resting(i, j)) return;
+  const int slotOnJ = j < nlocal ? slotOf(j, tag[i]) : -1;
+  listed[static_cast<size_t>(i) * capacity + slot] = 1;
+  if (slotOnJ >= 0) listed[static_cast<size_t>(j) * capacity + slotOnJ] = 1;
+  const bool iIsA = tag[i] < tag[j];
+  const Bond bond = {iIsA ? i : j, iIsA ? j : i, iIsA ? slot : slotOnJ, iIsA ? slotOnJ : slot};
+  bonds.push_back(bond);
+  const double *r = record(i, slot);
+  states.insert(states.end(), r + kState, r + kState + kStateSize);
+  strengthFactors.push_back(r[kStrengthFactor]);
+}
+
+void ParallelBondStore::breakBond(size_t k, const soilbond::BondState &brokenState)
+{
+  brokenState.toHistory(state(k));
+  const Bond &b = bonds[k];
+  if (b.slotA >= 0) {
+    intactCount[b.a] -= 1.0;
+    brokenOwners.push_back(b.a);
+  }
+  if (b.slotB >= 0) {
+    intactCount[b.b] -= 1.0;
+    brokenOwners.push_back(b.b);
+  }
+}
+
+void ParallelBondStore::storeListInRecords()
+{
+  if (!listCurrent) return;
+  listCurrent = false;
+  const size_t n = bonds.size();
+  for (size_t k = 0; k < n; k++) {
+    const Bond &b = bonds[k];
+    const double *s = state(k);
+    if (b.slotA >= 0) std::copy(s, s + kStateSize, record(b.a, b.slotA) + kState);
+    if (b.slotB >= 0) std::copy(s, s + kStateSize, record(b.b, b.slotB) + kState);
+  }
+  std::sort(brokenOwners.begin(), brokenOwners.end());
+  brokenOwners.erase(std::unique(brokenOwners.begin(), brokenOwners.end()), brokenOwners.end());
+  for (size_t k = 0; k < brokenOwners.size(); k++) dropBrokenRecords(brokenOwners[k]);
+  brokenOwners.clear();
+}
+
+void ParallelBondStore::dropBrokenRecords(int i)
+{
+  const double brokenStatus = static_cast<double>(soilbond::BondStatus::Broken);
+  int kept = 0;
+  for (int s = 0; s < count[i]; s++) {
+    const double *r = record(i, s);
+    if (r[kState + soilbond::kHistoryStatus] == brokenStatus) continue;
+    if (kept != s) std::copy(r, r + kRecordSize, record(i, kept));
+    kept++;
+  }
+  count[i] = kept;
+}
