@@ -118,9 +118,9 @@ void FixParallelBondVtk::collectBonds(std::vector<BondLine> &lines)
   const double *radius = atom->radius;
 
   for (size_t k = 0; k < store.size(); k++) {
-    const int a = store.bond(k).a, b = store.bond(k).b;
+    const int a = store.atomA(k), b = store.atomB(k);
     if (!store.intact(k) || a >= nlocal || !(mask[a] & groupbit) || !(mask[b] & groupbit)) continue;
-    const soilbond::BondState state = soilbond::BondState::fromHistory(store.state(k));
+    const soilbond::BondState state = store.bondState(k);
     const soilbond::BondParameters &p = bondFix->bondParameters(type[a], type[b]);
     const soilbond::BondGeometry geometry =
         soilbond::makeBondGeometry(p.bondRadiusMultiplier, radius[a], radius[b]);

@@ -463,66 +463,64 @@ class ParallelBondCohesion : public CohesionModelBase {
       twisting ? advanceBonds<false, true, kScatter>(store) : advanceBonds<false, false, kScatter>(store);
   }
 
-  // The intact bonds of the list in batches: gathered into the kernel's structure of arrays,
-  // advanced in SIMD lanes, then stored and applied one by one; breaks, non-finite input and the
-  // reach guard take the one-bond path.
+  // The bonds of the list in batches of consecutive bonds: their particles gathered into the
+  // kernel's structure of arrays, their state advanced in place in the list, then applied one by
+  // one; breaks, non-finite input and the reach guard take the one-bond path. A bond broken since
+  // the list was built still takes its lane (the list keeps its order): its results are skipped.
   template <bool kBending, bool kTwisting, bool kScatter>
   void advanceBonds(ParallelBondStore &store)
   {
     PairGran *pair = static_cast<PairGran *>(force->pair);
     // Loop invariants in locals: the stores into double arrays below may alias double members.
-    double **x = atom->x, **v = atom->v, **omega = atom->omega, *radius = atom->radius;
-    double **f = atom->f, **torque = atom->torque;
+    // LAMMPS allocates each per-atom 3-vector array in one block: row i is at base + 3 i, which
+    // saves a pointer load per atom and array.
+    double **x = atom->x, *radius = atom->radius;
+    const double *position = x[0], *velocity = atom->v[0], *spin = atom->omega[0];
+    double *force = atom->f[0], *torque = atom->torque[0];
     const int *type = atom->type;
     const int nlocal = atom->nlocal;
     const double dt = stepTime, guardSq = reachGuardSq;
     const soilbond::BondParameters *typePairs = &parameters[0];
     const int typeStride = ntypes + 1;
     const bool applying = applyForces, tallying = applyForces && pair->evflag;
+    const soilbond::BondStateArrays states = store.stateArrays();
     const size_t total = store.size();
-    size_t laneBond[soilbond::BondBatch::kCapacity];
-    size_t next = 0;
-    while (next < total) {
-      int count = 0;
-      for (; next < total && count < soilbond::BondBatch::kCapacity; next++) {
-        if (!store.intact(next)) continue;
-        const ParallelBondStore::Bond &bond = store.bond(next);
-        const int a = bond.a, b = bond.b;
-        const soilbond::ParticleKinematics kinematicsA = {x[a], v[a], omega[a], radius[a]};
-        const soilbond::ParticleKinematics kinematicsB = {x[b], v[b], omega[b], radius[b]};
-        // Without scatter the constant 1: the kernel's strength products fold away.
-        batch.setLane(count, kinematicsA, kinematicsB, typePairs[type[a] * typeStride + type[b]],
-                      soilbond::BondState::fromHistory(store.state(next)),
-                      kScatter ? store.strengthFactor(next) : 1.0);
-        laneBond[count++] = next;
-      }
-      if (count == 0) break;
-      soilbond::advanceBondBatch<kBending, kTwisting>(batch, count, dt);
+    for (size_t first = 0; first < total; first += soilbond::BondBatch::kCapacity) {
+      const int count = static_cast<int>(std::min<size_t>(soilbond::BondBatch::kCapacity, total - first));
       for (int lane = 0; lane < count; lane++) {
-        const size_t k = laneBond[lane];
-        const ParallelBondStore::Bond &bond = store.bond(k);
-        const int a = bond.a, b = bond.b;
+        const size_t k = first + lane;
+        const int a = store.atomA(k), b = store.atomB(k);
+        const soilbond::ParticleKinematics kinematicsA = {position + 3 * a, velocity + 3 * a, spin + 3 * a, radius[a]};
+        const soilbond::ParticleKinematics kinematicsB = {position + 3 * b, velocity + 3 * b, spin + 3 * b, radius[b]};
+        // Without scatter the constant 1: the kernel's strength products fold away.
+        batch.setLane(lane, kinematicsA, kinematicsB, typePairs[type[a] * typeStride + type[b]],
+                      kScatter ? store.strengthFactor(k) : 1.0);
+      }
+      soilbond::advanceBondBatch<kBending, kTwisting>(batch, states, first, count, dt);
+      for (int lane = 0; lane < count; lane++) {
+        const size_t k = first + lane;
+        if (!store.intact(k)) continue;
+        const int a = store.atomA(k), b = store.atomB(k);
         const double radiusSum = radius[a] + radius[b];
         const bool beyondReach = batch.distanceSq(lane) > guardSq * radiusSum * radiusSum;
         if (!batch.holds(lane) || beyondReach) {
           finishBondInLane(lane, store, k, kScatter ? store.strengthFactor(k) : 1.0, beyondReach);
           continue;
         }
-        batch.storeIntactState(lane, store.state(k));
         if (!applying) continue;
         // newton off: each rank adds the bond's forces to its own atoms only.
         if (a < nlocal) {
           const double relax = pair->relax(a);
           for (int d = 0; d < 3; d++) {
-            f[a][d] += relax * batch.forceOnA(lane, d);
-            torque[a][d] += relax * batch.torqueOnA(lane, d);
+            force[3 * a + d] += relax * batch.forceOnA(lane, d);
+            torque[3 * a + d] += relax * batch.torqueOnA(lane, d);
           }
         }
         if (b < nlocal) {
           const double relax = pair->relax(b);
           for (int d = 0; d < 3; d++) {
-            f[b][d] -= relax * batch.forceOnA(lane, d);
-            torque[b][d] += relax * batch.torqueOnB(lane, d);
+            force[3 * b + d] -= relax * batch.forceOnA(lane, d);
+            torque[3 * b + d] += relax * batch.torqueOnB(lane, d);
           }
         }
         if (tallying)
@@ -537,12 +535,12 @@ class ParallelBondCohesion : public CohesionModelBase {
   SOILBOND_COLD void finishBondInLane(int lane, ParallelBondStore &store, size_t k, double strengthFactor,
                                       bool beyondReach)
   {
-    const int a = store.bond(k).a, b = store.bond(k).b;
+    const int a = store.atomA(k), b = store.atomB(k);
     const soilbond::ParticleKinematics kinematicsA = kinematics(a), kinematicsB = kinematics(b);
     const soilbond::BondParameters &params = pairParameters(atom->type[a], atom->type[b]);
     const soilbond::BondGeometry geometry =
         soilbond::makeBondGeometry(params.bondRadiusMultiplier, kinematicsA.radius, kinematicsB.radius);
-    soilbond::BondState state = batch.state(lane);
+    soilbond::BondState state = store.bondState(k);
     soilbond::BondLoads loads = batch.loads(lane);
     const bool holds = soilbond::bondHolds(state, params.strength, geometry, strengthFactor, batch.margins(lane), loads);
     if (loads.nonFinite) failNonFinite(kinematicsA, kinematicsB, a, b);
@@ -550,7 +548,7 @@ class ParallelBondCohesion : public CohesionModelBase {
       breakOrStopAtReach(batch.distanceSq(lane), kinematicsA.radius + kinematicsB.radius, geometry, state, loads,
                          a, b);
     // Broken here, by the kernel or at the reach: the other outcomes stopped the run above.
-    store.breakBond(k, state);
+    store.breakBond(k);
     if (a < atom->nlocal) recordBreak(loads, kinematicsA, kinematicsB, a, b);
   }
 
@@ -563,7 +561,7 @@ class ParallelBondCohesion : public CohesionModelBase {
     const int *tag = atom->tag;
     int mismatch[2] = {0, 0};
     for (size_t k = 0; k < store.size() && !mismatch[0]; k++) {
-      const int tagA = tag[store.bond(k).a], tagB = tag[store.bond(k).b];
+      const int tagA = tag[store.atomA(k)], tagB = tag[store.atomB(k)];
       const double expected = scattered ? soilbond::bondStrengthFactor(scatter, tagA, tagB) : 1.0;
       if (store.strengthFactor(k) != expected) {
         mismatch[0] = tagA;

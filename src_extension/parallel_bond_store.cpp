@@ -135,8 +135,10 @@ void ParallelBondStore::prepareList()
 // is not in the neighbour list.
 void ParallelBondStore::buildList()
 {
-  bonds.clear();
-  states.clear();
+  atomAs.clear();
+  atomBs.clear();
+  slotAs.clear();
+  slotBs.clear();
   strengthFactors.clear();
   listed.assign(static_cast<size_t>(atom->nlocal) * capacity, 0);
   const PairGran *pair = static_cast<PairGran *>(force->pair_match("gran", 0));
@@ -170,6 +172,15 @@ void ParallelBondStore::buildList()
       }
       listBond(i, s, j);
     }
+  // The state field by field, from the record on whichever atom this rank owns.
+  const size_t n = size();
+  intactFlags.assign(n, 1);
+  stateValues.resize(n * soilbond::kBondStateFieldCount);
+  const soilbond::BondStateArrays states = stateArrays();
+  for (size_t k = 0; k < n; k++) {
+    const double *r = slotAs[k] >= 0 ? record(atomAs[k], slotAs[k]) : record(atomBs[k], slotBs[k]);
+    states.store(k, soilbond::BondState::fromHistory(r + kState));
+  }
   listCurrent = true;
   listNeighbourBuild = neighbor->ncalls;
 }
@@ -185,37 +196,42 @@ void ParallelBondStore::listBond(int i, int slot, int j)
   listed[static_cast<size_t>(i) * capacity + slot] = 1;
   if (slotOnJ >= 0) listed[static_cast<size_t>(j) * capacity + slotOnJ] = 1;
   const bool iIsA = tag[i] < tag[j];
-  const Bond bond = {iIsA ? i : j, iIsA ? j : i, iIsA ? slot : slotOnJ, iIsA ? slotOnJ : slot};
-  bonds.push_back(bond);
-  const double *r = record(i, slot);
-  states.insert(states.end(), r + kState, r + kState + kStateSize);
-  strengthFactors.push_back(r[kStrengthFactor]);
+  atomAs.push_back(iIsA ? i : j);
+  atomBs.push_back(iIsA ? j : i);
+  slotAs.push_back(iIsA ? slot : slotOnJ);
+  slotBs.push_back(iIsA ? slotOnJ : slot);
+  strengthFactors.push_back(record(i, slot)[kStrengthFactor]);
 }
 
-void ParallelBondStore::breakBond(size_t k, const soilbond::BondState &brokenState)
+soilbond::BondState ParallelBondStore::bondState(size_t k)
 {
-  brokenState.toHistory(state(k));
-  const Bond &b = bonds[k];
-  if (b.slotA >= 0) {
-    intactCount[b.a] -= 1.0;
-    brokenOwners.push_back(b.a);
-  }
-  if (b.slotB >= 0) {
-    intactCount[b.b] -= 1.0;
-    brokenOwners.push_back(b.b);
-  }
+  soilbond::BondState state = stateArrays().load(k);
+  if (!intact(k)) state.status = soilbond::BondStatus::Broken;
+  return state;
+}
+
+void ParallelBondStore::breakBond(size_t k)
+{
+  intactFlags[k] = 0;
+  const int owners[2] = {slotAs[k] >= 0 ? atomAs[k] : -1, slotBs[k] >= 0 ? atomBs[k] : -1};
+  for (int side = 0; side < 2; side++)
+    if (owners[side] >= 0) {
+      intactCount[owners[side]] -= 1.0;
+      brokenOwners.push_back(owners[side]);
+    }
 }
 
 void ParallelBondStore::storeListInRecords()
 {
   if (!listCurrent) return;
   listCurrent = false;
-  const size_t n = bonds.size();
+  const size_t n = size();
   for (size_t k = 0; k < n; k++) {
-    const Bond &b = bonds[k];
-    const double *s = state(k);
-    if (b.slotA >= 0) std::copy(s, s + kStateSize, record(b.a, b.slotA) + kState);
-    if (b.slotB >= 0) std::copy(s, s + kStateSize, record(b.b, b.slotB) + kState);
+    // A broken bond's records take its status Broken and are dropped below.
+    double history[kStateSize];
+    bondState(k).toHistory(history);
+    if (slotAs[k] >= 0) std::copy(history, history + kStateSize, record(atomAs[k], slotAs[k]) + kState);
+    if (slotBs[k] >= 0) std::copy(history, history + kStateSize, record(atomBs[k], slotBs[k]) + kState);
   }
   std::sort(brokenOwners.begin(), brokenOwners.end());
   brokenOwners.erase(std::unique(brokenOwners.begin(), brokenOwners.end()), brokenOwners.end());

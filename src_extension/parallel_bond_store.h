@@ -9,7 +9,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "parallel_bond_kernel.h"
+#include "parallel_bond_batch.h"
 #include "pointers.h"
 
 namespace LAMMPS_NS {
@@ -26,13 +26,6 @@ class ParallelBondStore : protected Pointers {
     kRecordSize = kState + kStateSize
   };
 
-  // A bond of the list. a is the lower-ID atom; slotA and slotB index the bond's record on each
-  // atom owned by this rank, -1 on a ghost.
-  struct Bond {
-    int a, b;
-    int slotA, slotB;
-  };
-
   explicit ParallelBondStore(LAMMPS *lmp);
 
   // --- the per-atom records (the fix's atom callbacks) ---
@@ -45,9 +38,11 @@ class ParallelBondStore : protected Pointers {
   int largestPackedSize() const;  // over this rank's atoms
   double memoryUsage() const
   {
-    return (records.capacity() + intactCount.capacity() + states.capacity() + strengthFactors.capacity()) *
+    return (records.capacity() + intactCount.capacity() + stateValues.capacity() + strengthFactors.capacity()) *
                sizeof(double) +
-           count.capacity() * sizeof(int) + bonds.capacity() * sizeof(Bond);
+           (count.capacity() + atomAs.capacity() + atomBs.capacity() + slotAs.capacity() + slotBs.capacity()) *
+               sizeof(int) +
+           intactFlags.capacity();
   }
   // Intact bonds per owned atom (the fix's per-atom vector); valid for 0..nmax-1.
   double *intactBondCounts() { return intactCount.empty() ? NULL : &intactCount[0]; }
@@ -65,18 +60,21 @@ class ParallelBondStore : protected Pointers {
   // Writes the list's states into the records and drops the broken bonds' records; the list is
   // rebuilt at the next prepareList. Before atoms move between ranks or into a file.
   void storeListInRecords();
-  size_t size() const { return bonds.size(); }
-  const Bond &bond(size_t k) const { return bonds[k]; }
-  double *state(size_t k) { return &states[k * kStateSize]; }
-  bool intact(size_t k) const
-  {
-    return states[k * kStateSize + soilbond::kHistoryStatus] ==
-           static_cast<double>(soilbond::BondStatus::Intact);
-  }
+  // Bond k of the list joins atoms atomA(k) (the lower ID, the kernel's A) and atomB(k).
+  size_t size() const { return atomAs.size(); }
+  int atomA(size_t k) const { return atomAs[k]; }
+  int atomB(size_t k) const { return atomBs[k]; }
+  bool intact(size_t k) const { return intactFlags[k] != 0; }
   double strengthFactor(size_t k) const { return strengthFactors[k]; }
-  // The bond's new state has status Broken: counted off its atoms now, its records dropped at
-  // the next storeListInRecords.
-  void breakBond(size_t k, const soilbond::BondState &brokenState);
+  // The listed bonds' state, field by field, read and written in place by the kernel's batches.
+  soilbond::BondStateArrays stateArrays()
+  {
+    const soilbond::BondStateArrays arrays = {stateValues.empty() ? NULL : &stateValues[0], size()};
+    return arrays;
+  }
+  soilbond::BondState bondState(size_t k);
+  // Counted off its atoms now, its records dropped at the next storeListInRecords.
+  void breakBond(size_t k);
 
  private:
   double *record(int i, int slot) { return &records[static_cast<size_t>(i) * stride + slot * kRecordSize]; }
@@ -97,9 +95,12 @@ class ParallelBondStore : protected Pointers {
   std::vector<double> intactCount;  // intact bonds per atom: count less those broken since the list was built
   bool listCurrent;             // the list holds the newest state and matches the records' slots
   bigint listNeighbourBuild;    // neighbor->ncalls when the list was built
-  std::vector<Bond> bonds;
-  std::vector<double> states;  // kStateSize per bond, in the kernel's history layout
+  // The list: per bond its atoms (A the lower ID), the slots of its records on A and B (-1 on a
+  // ghost), intact flag, strength factor and state (soilbond::BondStateArrays, stride size()).
+  std::vector<int> atomAs, atomBs, slotAs, slotBs;
+  std::vector<unsigned char> intactFlags;
   std::vector<double> strengthFactors;
+  std::vector<double> stateValues;
   std::vector<unsigned char> listed;  // per record slot of the owned atoms, while the list is built
   std::vector<int> brokenOwners;  // owned atoms with broken records to drop
 };

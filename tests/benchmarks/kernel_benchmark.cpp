@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // CPU time of the parallel-bond kernel alone, without LIGGGHTS: 50 000 intact bonds between
 // vibrating pairs, advanced 200 steps, moments on. Two paths, each a round in turn: one bond at a
-// time (advanceBond), and in batches as the adapter's endPass runs them (BondBatch: gather into
-// the batch, advance in SIMD lanes, store the state back). Prints ns per bond and step for each
-// (process CPU time, so another job on the machine disturbs it less than wall time); the line
-// "fastest:" is the batch path. With `scatter`, each bond has its own strength factor (normal,
-// cov 0.3), read from memory as the adapter reads it from the contact history; without, the
-// constant 1.
+// time (advanceBond), and in batches as the adapter's endPass runs them (BondBatch: the particles
+// gathered into the batch, the state read and written in place in a list kept field by field,
+// advanced in SIMD lanes). Prints ns per bond and step for each (process CPU time, so another job
+// on the machine disturbs it less than wall time); the line "fastest:" is the batch path. With
+// `scatter`, each bond has its own strength factor (normal, cov 0.3), read from memory as the
+// adapter reads it from its bond list; without, the constant 1.
 // Usage: soil-kernel-benchmark [rounds] [scatter]
 #include <algorithm>
 #include <cmath>
@@ -81,11 +81,12 @@ SOILBOND_HOT_INLINE double advanceOneByOne(Pairs& pairs, const soilbond::BondPar
 }
 
 // The same in batches, the state kept in history arrays as the adapter keeps it (nothing breaks).
+// The same in batches, the state kept field by field in a list as the adapter keeps it (nothing
+// breaks).
 template <bool kScatter>
-SOILBOND_HOT_INLINE double advanceInBatches(Pairs& pairs, std::vector<double>& histories,
-                                            const soilbond::BondParameters& params, soilbond::BondBatch& batch,
-                                            double& checksum) {
-  const int size = soilbond::BondState::kHistorySize;
+SOILBOND_HOT_INLINE double advanceInBatches(Pairs& pairs, const soilbond::BondStateArrays& states,
+                                           const soilbond::BondParameters& params, soilbond::BondBatch& batch,
+                                           double& checksum) {
   double sum = 0.0;
   const std::clock_t start = std::clock();
   for (int step = 0; step < kSteps; step++)
@@ -95,13 +96,10 @@ SOILBOND_HOT_INLINE double advanceInBatches(Pairs& pairs, std::vector<double>& h
         const int k = first + lane;
         for (int d = 0; d < 6; d++) pairs.position[6 * k + d] += pairs.velocity[6 * k + d] * kTimeStep;
         batch.setLane(lane, kinematics(pairs, k, 0), kinematics(pairs, k, 1), params,
-                      soilbond::BondState::fromHistory(&histories[size * k]), kScatter ? pairs.strengthFactors[k] : 1.0);
+                      kScatter ? pairs.strengthFactors[k] : 1.0);
       }
-      soilbond::advanceBondBatch<true, true>(batch, count, kTimeStep);
-      for (int lane = 0; lane < count; lane++) {
-        batch.storeIntactState(lane, &histories[size * (first + lane)]);
-        sum += batch.forceOnA(lane, 0) + batch.torqueOnB(lane, 1);
-      }
+      soilbond::advanceBondBatch<true, true>(batch, states, first, count, kTimeStep);
+      for (int lane = 0; lane < count; lane++) sum += batch.forceOnA(lane, 0) + batch.torqueOnB(lane, 1);
     }
   const double seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
   checksum += sum;
@@ -125,15 +123,16 @@ int main(int argc, char** argv) {
   params.strength.bondShearStrength = 1e9;
   const soilbond::BondGeometry geometry = soilbond::makeBondGeometry(1.0, kRadius, kRadius);
   Pairs pairs = makePairs(), batched = makePairs();
-  std::vector<double> histories(soilbond::BondState::kHistorySize * kBonds);
-  for (int k = 0; k < kBonds; k++) batched.states[k].toHistory(&histories[soilbond::BondState::kHistorySize * k]);
+  std::vector<double> stateValues(soilbond::kBondStateFieldCount * kBonds);
+  const soilbond::BondStateArrays states = {&stateValues[0], static_cast<size_t>(kBonds)};
+  for (int k = 0; k < kBonds; k++) states.store(k, batched.states[k]);
   static soilbond::BondBatch batch;
   double bestOne = 1e300, bestBatch = 1e300, checksumOne = 0.0, checksumBatch = 0.0;
   for (int round = 0; round < rounds; round++) {
     const double one = scatter ? advanceOneByOne<true>(pairs, params, geometry, checksumOne)
                                : advanceOneByOne<false>(pairs, params, geometry, checksumOne);
-    const double batches = scatter ? advanceInBatches<true>(batched, histories, params, batch, checksumBatch)
-                                   : advanceInBatches<false>(batched, histories, params, batch, checksumBatch);
+    const double batches = scatter ? advanceInBatches<true>(batched, states, params, batch, checksumBatch)
+                                   : advanceInBatches<false>(batched, states, params, batch, checksumBatch);
     bestOne = one < bestOne ? one : bestOne;
     bestBatch = batches < bestBatch ? batches : bestBatch;
     std::printf("round %d: %.1f ns per bond and step one by one, %.1f in batches\n", round + 1,

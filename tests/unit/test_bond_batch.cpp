@@ -3,7 +3,8 @@
 // BondBatch, the SIMD path of the LIGGGHTS adapter, against advanceBond, the one-bond path: the
 // same bits for every bond and step (state, loads, break mode and peak stresses), for each moment
 // setting and for each SIMD width this processor runs, with bonds that hold, break in each mode and
-// meet a non-finite input, in full and partial batches.
+// meet a non-finite input, in full and partial batches of a list whose broken bonds keep their
+// lanes, as the adapter runs it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -88,7 +89,7 @@ void expectSameVec3(const Vec3& expected, const Vec3& actual, const std::string&
       << ", " << actual.y << ", " << actual.z << ")";
 }
 
-typedef std::function<void(BondBatch&, int, double)> BatchAdvance;
+typedef std::function<void(BondBatch&, const soilbond::BondStateArrays&, size_t, int, double)> BatchAdvance;
 
 // Runs every bond through kSteps steps twice, one bond at a time and in batches as the adapter
 // does, and compares each step's results bit for bit. Returns how many bonds broke, how many steps
@@ -97,11 +98,13 @@ typedef std::function<void(BondBatch&, int, double)> BatchAdvance;
 template <bool kBending, bool kTwisting>
 void compareBatchWithOneBond(const BatchAdvance& advance, int& broken, int& nonFinite, int& modesSeen) {
   Pairs one = makePairs(), batched = makePairs();
-  std::vector<BondState> oneStates, historyStates;
-  std::vector<std::vector<double> > histories(kBonds, std::vector<double>(BondState::kHistorySize));
+  std::vector<BondState> oneStates;
+  std::vector<double> stateValues(soilbond::kBondStateFieldCount * kBonds);
+  const soilbond::BondStateArrays states = {&stateValues[0], static_cast<size_t>(kBonds)};
+  std::vector<bool> intact(kBonds, true);
   for (int k = 0; k < kBonds; k++) {
     oneStates.push_back(soilbond::createBond(one.a[k].kinematics(), one.b[k].kinematics()));
-    oneStates.back().toHistory(&histories[k][0]);
+    states.store(k, oneStates.back());
   }
   BondBatch batch;
   broken = nonFinite = modesSeen = 0;
@@ -113,17 +116,15 @@ void compareBatchWithOneBond(const BatchAdvance& advance, int& broken, int& nonF
     }
     for (int first = 0; first < kBonds; first += BondBatch::kCapacity) {
       const int count = std::min(kBonds - first, static_cast<int>(BondBatch::kCapacity));
-      std::vector<int> lanes;
-      for (int k = first; k < first + count; k++) {
-        const BondState state = BondState::fromHistory(&histories[k][0]);
-        if (state.status != BondStatus::Intact) continue;
-        batch.setLane(static_cast<int>(lanes.size()), batched.a[k].kinematics(), batched.b[k].kinematics(),
-                      batched.params[k], state, batched.strengthFactor[k]);
-        lanes.push_back(k);
+      for (int lane = 0; lane < count; lane++) {
+        const int k = first + lane;
+        batch.setLane(lane, batched.a[k].kinematics(), batched.b[k].kinematics(), batched.params[k],
+                      batched.strengthFactor[k]);
       }
-      advance(batch, static_cast<int>(lanes.size()), kTimeStep);
-      for (size_t lane = 0; lane < lanes.size(); lane++) {
-        const int k = lanes[lane];
+      advance(batch, states, first, count, kTimeStep);
+      for (int lane = 0; lane < count; lane++) {
+        const int k = first + lane;
+        if (!intact[k]) continue;  // its lane's results mean nothing
         const BondParameters& p = batched.params[k];
         const BondGeometry geometry = soilbond::makeBondGeometry(p.bondRadiusMultiplier, batched.a[k].radius,
                                                                  batched.b[k].radius);
@@ -131,16 +132,14 @@ void compareBatchWithOneBond(const BatchAdvance& advance, int& broken, int& nonF
             oneStates[k], one.params[k], geometry, kTimeStep, one.a[k].kinematics(), one.b[k].kinematics(),
             one.strengthFactor[k]);
         const std::string where = "bond " + std::to_string(k) + ", step " + std::to_string(step);
-        BondState state = batch.state(static_cast<int>(lane));
-        BondLoads loads = batch.loads(static_cast<int>(lane));
-        const bool holds = batch.holds(static_cast<int>(lane));
+        BondState state = states.load(k);
+        BondLoads loads = batch.loads(lane);
+        const bool holds = batch.holds(lane);
         EXPECT_EQ(holds, soilbond::bondHolds(state, p.strength, geometry, batched.strengthFactor[k],
-                                             batch.margins(static_cast<int>(lane)), loads))
+                                             batch.margins(lane), loads))
             << where << ": holds() and bondHolds agree";
-        if (holds) {
-          batch.storeIntactState(static_cast<int>(lane), &histories[k][0]);
-        } else {
-          state.toHistory(&histories[k][0]);
+        if (!holds) {
+          intact[k] = false;
           EXPECT_EQ(static_cast<int>(expected.breakMode), static_cast<int>(loads.breakMode)) << where;
           EXPECT_EQ(expected.nonFinite, loads.nonFinite) << where;
           EXPECT_TRUE(sameBits(expected.maxNormalStress, loads.maxNormalStress)) << where;
@@ -149,19 +148,17 @@ void compareBatchWithOneBond(const BatchAdvance& advance, int& broken, int& nonF
           modesSeen |= 1 << static_cast<int>(loads.breakMode);
           nonFinite += loads.nonFinite;
           // As the adapter would: a non-finite input stops the run; here the bond leaves the test.
-          if (loads.nonFinite) {
-            histories[k][soilbond::kHistoryStatus] = static_cast<double>(BondStatus::Broken);
-            oneStates[k].status = BondStatus::Broken;
-          }
+          if (loads.nonFinite) oneStates[k].status = BondStatus::Broken;
         }
         expectSameVec3(expected.forceOnA, loads.forceOnA, where + ", force on A");
         expectSameVec3(expected.torqueOnA, loads.torqueOnA, where + ", torque on A");
         expectSameVec3(expected.torqueOnB, loads.torqueOnB, where + ", torque on B");
         if (loads.nonFinite) continue;
-        std::vector<double> expectedHistory(BondState::kHistorySize);
+        std::vector<double> expectedHistory(BondState::kHistorySize), history(BondState::kHistorySize);
         oneStates[k].toHistory(&expectedHistory[0]);
+        state.toHistory(&history[0]);
         for (int h = 0; h < BondState::kHistorySize; h++)
-          EXPECT_TRUE(sameBits(expectedHistory[h], histories[k][h])) << where << ", history value " << h;
+          EXPECT_TRUE(sameBits(expectedHistory[h], history[h])) << where << ", history value " << h;
       }
     }
   }
@@ -171,8 +168,10 @@ void compareBatchWithOneBond(const BatchAdvance& advance, int& broken, int& nonF
 template <bool kBending, bool kTwisting>
 std::vector<std::pair<std::string, BatchAdvance> > variants() {
   std::vector<std::pair<std::string, BatchAdvance> > list;
-  list.push_back(std::make_pair(std::string("portable"), BatchAdvance([](BondBatch& batch, int count, double dt) {
-                                  batch.advance<kBending, kTwisting>(count, dt);
+  list.push_back(std::make_pair(std::string("portable"),
+                                BatchAdvance([](BondBatch& batch, const soilbond::BondStateArrays& states, size_t first,
+                                                int count, double dt) {
+                                  batch.advance<kBending, kTwisting>(states, first, count, dt);
                                 })));
   list.push_back(std::make_pair(std::string("dispatched"), BatchAdvance(soilbond::advanceBondBatch<kBending, kTwisting>)));
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
