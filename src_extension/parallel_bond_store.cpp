@@ -7,10 +7,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
-#include "force.h"
-#include "neigh_list.h"
 #include "neighbor.h"
-#include "pair_gran.h"
 
 using namespace LAMMPS_NS;
 
@@ -130,9 +127,8 @@ void ParallelBondStore::prepareList()
 
 // A bond between two owned atoms is listed once; one with a ghost is listed on each of the two
 // ranks, which compute it alike (the kernel's A is the lower-ID atom on both) and so break it on the
-// same step. The bonds come in the order LIGGGHTS' pair loop meets their pairs (the order in which
-// their forces add up on an atom, as when bonds were computed in that loop), then those whose pair
-// is not in the neighbour list.
+// same step. The bonds come in the order of their owned atoms' indices (LIGGGHTS sorts atoms in
+// space, so neighbouring bonds share atoms in the cache), partners found through the atom map.
 void ParallelBondStore::buildList()
 {
   atomAs.clear();
@@ -141,19 +137,6 @@ void ParallelBondStore::buildList()
   slotBs.clear();
   strengthFactors.clear();
   listed.assign(static_cast<size_t>(atom->nlocal) * capacity, 0);
-  const PairGran *pair = static_cast<PairGran *>(force->pair_match("gran", 0));
-  const NeighList *neighbours = pair ? pair->list : NULL;
-  if (neighbours)
-    for (int ii = 0; ii < neighbours->inum; ii++) {
-      const int i = neighbours->ilist[ii];
-      if (!count[i]) continue;
-      const int *js = neighbours->firstneigh[i];
-      for (int jj = 0; jj < neighbours->numneigh[i]; jj++) {
-        const int j = js[jj] & NEIGHMASK;
-        const int slot = findSlot(i, atom->tag[j]);
-        if (slot >= 0) listBond(i, slot, j);
-      }
-    }
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++)
     for (int s = 0; s < count[i]; s++) {
@@ -185,15 +168,13 @@ void ParallelBondStore::buildList()
   listNeighbourBuild = neighbor->ncalls;
 }
 
-// Lists the bond of record slot on owned atom i with atom j, unless it is listed already (from j)
-// or rests.
+// Lists the bond of record slot on owned atom i with atom j, unless it rests.
 void ParallelBondStore::listBond(int i, int slot, int j)
 {
   const int nlocal = atom->nlocal;
   const int *tag = atom->tag;
-  if (listed[static_cast<size_t>(i) * capacity + slot] || resting(i, j)) return;
+  if (resting(i, j)) return;
   const int slotOnJ = j < nlocal ? slotOf(j, tag[i]) : -1;
-  listed[static_cast<size_t>(i) * capacity + slot] = 1;
   if (slotOnJ >= 0) listed[static_cast<size_t>(j) * capacity + slotOnJ] = 1;
   const bool iIsA = tag[i] < tag[j];
   atomAs.push_back(iIsA ? i : j);
