@@ -4,8 +4,8 @@
 // state is kept field by field (structure of arrays), advanced in batches by the one-bond step of
 // parallel_bond_kernel.h (stepIntactBond, bondHolds), and the run-time choice of the widest SIMD
 // instructions. Plain C++11 with no LIGGGHTS dependency, like the
-// kernel; the LIGGGHTS adapter runs its bonds through it (src_extension/README.md, "How the pair
-// loop runs the bonds").
+// kernel; the LIGGGHTS adapter runs its bonds through it (src_extension/README.md, "How the bonds
+// are run").
 #ifndef SOILBOND_PARALLEL_BOND_BATCH_H
 #define SOILBOND_PARALLEL_BOND_BATCH_H
 
