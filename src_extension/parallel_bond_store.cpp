@@ -21,6 +21,7 @@ void ParallelBondStore::grow(int newNmax)
 {
   nmax = newNmax;
   records.resize(static_cast<size_t>(nmax) * stride);
+  partnerTags.resize(static_cast<size_t>(nmax) * capacity);
   count.resize(nmax, 0);
   intactCount.resize(nmax, 0.0);
 }
@@ -32,10 +33,16 @@ void ParallelBondStore::reserve(int bondsPerAtom)
   const int newCapacity = std::max(bondsPerAtom, capacity + capacity / 2);
   const size_t newStride = static_cast<size_t>(newCapacity) * kRecordSize;
   std::vector<double> laidOut(static_cast<size_t>(nmax) * newStride);
-  for (int i = 0; i < nmax; i++)
+  std::vector<int> partnersLaidOut(static_cast<size_t>(nmax) * newCapacity);
+  for (int i = 0; i < nmax; i++) {
     std::copy(records.begin() + i * stride, records.begin() + i * stride + count[i] * kRecordSize,
               laidOut.begin() + i * newStride);
+    std::copy(partnerTags.begin() + static_cast<size_t>(i) * capacity,
+              partnerTags.begin() + static_cast<size_t>(i) * capacity + count[i],
+              partnersLaidOut.begin() + static_cast<size_t>(i) * newCapacity);
+  }
   records.swap(laidOut);
+  partnerTags.swap(partnersLaidOut);
   capacity = newCapacity;
   stride = newStride;
 }
@@ -44,6 +51,7 @@ void ParallelBondStore::copy(int from, int to)
 {
   std::copy(records.begin() + from * stride, records.begin() + from * stride + count[from] * kRecordSize,
             records.begin() + to * stride);
+  std::copy(partnersOf(from), partnersOf(from) + count[from], partnersOf(to));
   count[to] = count[from];
   intactCount[to] = intactCount[from];
 }
@@ -61,6 +69,7 @@ int ParallelBondStore::unpack(int i, const double *buffer)
   reserve(n);
   std::copy(buffer + 1, buffer + 1 + n * kRecordSize, record(i, 0));
   count[i] = n;
+  copyPartnersFromRecords(i);
   intactCount[i] = n;
   return 1 + n * kRecordSize;
 }
@@ -84,6 +93,7 @@ void ParallelBondStore::addBond(int i, int partnerTag, double strengthFactor, co
   reserve(count[i] + 1);
   double *r = record(i, count[i]);
   r[kPartner] = partnerTag;
+  partnersOf(i)[count[i]] = partnerTag;
   r[kStrengthFactor] = strengthFactor;
   state.toHistory(r + kState);
   count[i]++;
@@ -92,10 +102,15 @@ void ParallelBondStore::addBond(int i, int partnerTag, double strengthFactor, co
 
 int ParallelBondStore::findSlot(int i, int partnerTag) const
 {
-  const double *row = &records[static_cast<size_t>(i) * stride];
+  const int *partners = partnersOf(i);
   for (int s = 0; s < count[i]; s++)
-    if (row[s * kRecordSize + kPartner] == partnerTag) return s;
+    if (partners[s] == partnerTag) return s;
   return -1;
+}
+
+void ParallelBondStore::copyPartnersFromRecords(int i)
+{
+  for (int s = 0; s < count[i]; s++) partnersOf(i)[s] = static_cast<int>(record(i, s)[kPartner]);
 }
 
 int ParallelBondStore::slotOf(int i, int partnerTag)
@@ -141,7 +156,7 @@ void ParallelBondStore::buildList()
   for (int i = 0; i < nlocal; i++)
     for (int s = 0; s < count[i]; s++) {
       if (listed[static_cast<size_t>(i) * capacity + s]) continue;
-      const int partnerTag = static_cast<int>(record(i, s)[kPartner]);
+      const int partnerTag = partnersOf(i)[s];
       const int j = atom->map(partnerTag);
       if (j < 0) {
         char message[512];
@@ -231,4 +246,5 @@ void ParallelBondStore::dropBrokenRecords(int i)
     kept++;
   }
   count[i] = kept;
+  copyPartnersFromRecords(i);
 }

@@ -40,7 +40,7 @@ class ParallelBondStore : protected Pointers {
   {
     return (records.capacity() + intactCount.capacity() + stateValues.capacity() + strengthFactors.capacity()) *
                sizeof(double) +
-           (count.capacity() + atomAs.capacity() + atomBs.capacity() + slotAs.capacity() + slotBs.capacity()) *
+           (count.capacity() + partnerTags.capacity() + atomAs.capacity() + atomBs.capacity() + slotAs.capacity() + slotBs.capacity()) *
                sizeof(int) +
            intactFlags.capacity();
   }
@@ -77,7 +77,11 @@ class ParallelBondStore : protected Pointers {
   void breakBond(size_t k);
 
  private:
-  double *record(int i, int slot) { return &records[static_cast<size_t>(i) * stride + slot * kRecordSize]; }
+  // data(), not [], so that an atom's empty row is a valid pointer also before any record exists.
+  double *record(int i, int slot) { return records.data() + static_cast<size_t>(i) * stride + slot * kRecordSize; }
+  int *partnersOf(int i) { return partnerTags.data() + static_cast<size_t>(i) * capacity; }
+  const int *partnersOf(int i) const { return partnerTags.data() + static_cast<size_t>(i) * capacity; }
+  void copyPartnersFromRecords(int i);
   void reserve(int bondsPerAtom);
   int findSlot(int i, int partnerTag) const;  // -1: none
   int slotOf(int i, int partnerTag);          // the bond's record must be there
@@ -91,6 +95,9 @@ class ParallelBondStore : protected Pointers {
   size_t stride;  // capacity * kRecordSize
   int restingGroupBit;
   std::vector<double> records;  // nmax rows of stride doubles
+  // The records' partner IDs again, nmax rows of capacity: the list is built and records are
+  // found from these 4 bytes per record, not from the records' scattered cache lines.
+  std::vector<int> partnerTags;
   std::vector<int> count;       // records per atom
   std::vector<double> intactCount;  // intact bonds per atom: count less those broken since the list was built
   bool listCurrent;             // the list holds the newest state and matches the records' slots
