@@ -15,3 +15,8 @@ add_test(NAME install.runs_from_prefix
                  "${CMAKE_INSTALL_BINDIR}" "${CMAKE_INSTALL_LIBDIR}" "${CMAKE_INSTALL_DATADIR}"
                  "${LIGGGHTS_EXECUTABLE}")
 set_tests_properties(install.runs_from_prefix PROPERTIES TIMEOUT 300 LABELS build)
+
+# Jobs side by side through the drivers' mpirun prefix are not bound to the same cores.
+add_test(NAME drivers.jobs_side_by_side_unbound
+         COMMAND ${Python3_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/check_jobs_side_by_side.py")
+set_tests_properties(drivers.jobs_side_by_side_unbound PROPERTIES TIMEOUT 300 LABELS build)
