@@ -22,9 +22,11 @@ import json
 import math
 import os
 import random
+import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
 import soil_tools
@@ -140,17 +142,23 @@ class Runner:
     def run(self, inputs):
         key = self.key(inputs)
         output = os.path.join(self.cache_dir, key)
+        # A bin of its own, built in this run and removed after it: a bin left by an interrupted
+        # run would make this run's wall time the cut's alone.
+        bins = tempfile.mkdtemp(prefix=key + ".bins.", dir=self.cache_dir)
         command = [sys.executable, os.path.join(EXAMPLES_DIR, "run_tillage.py"), "--soil", self.soil,
                    "--ranks", str(self.options.ranks), "--launcher", self.launcher,
-                   "--output-dir", output, "--cache-dir", os.path.join(self.options.cache_dir, "bins")]
+                   "--output-dir", output, "--cache-dir", bins]
         if self.options.quick:
             command.append("--reduced")
         for name, value in sorted(inputs.items()):
             command += ["--var", name, value]
         started = time.time()
-        proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8",
-                              errors="replace")
-        wall = time.time() - started
+        try:
+            proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8",
+                                  errors="replace")
+            wall = time.time() - started
+        finally:
+            shutil.rmtree(bins, ignore_errors=True)
         if proc.returncode != 0:
             raise soil_tools.SoilError("run %s failed (rc %d): %s" % (key, proc.returncode, proc.stdout.strip()[-800:]),
                                        soil_tools.RUN_FAILURE)

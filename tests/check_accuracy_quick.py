@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """examples/accuracy_cost.py --quick: the study's pipeline on the reduced scene
 (two sizes, two time steps, one seed). The files are written, every number in
-them is finite, and a second call reuses every cached run and runs nothing."""
+them is finite, every run built its own bin (so its wall time is whole), and a
+second call reuses every cached run and runs nothing."""
 import csv
 import math
 import os
@@ -46,6 +47,9 @@ def test():
                      all(float(p[3]) in sizes for p in presets if p[1].startswith("presetDiameter_")),
                      "presets.in written, each preset at a size that ran (%s)" % [p[1:] for p in presets])
     decktest.require("3 runs, 3 new" in first, "the first call ran all three")
+    left = [name for name in os.listdir(os.path.join(folder, "cache")) if name != "coarse"]
+    left += [name for name in os.listdir(os.path.join(folder, "cache", "coarse")) if ".bins." in name]
+    decktest.require(not left, "each run built its own bin and removed it, none shared or left (%s)" % left)
     second = study(folder)
     decktest.require("3 runs, 0 new" in second, "the second call reused all three from the cache")
     decktest.cleanup(folder)
