@@ -22,7 +22,6 @@ import json
 import math
 import os
 import random
-import shutil
 import statistics
 import subprocess
 import sys
@@ -142,23 +141,19 @@ class Runner:
     def run(self, inputs):
         key = self.key(inputs)
         output = os.path.join(self.cache_dir, key)
-        # A bin of its own, built in this run and removed after it: a bin left by an interrupted
-        # run would make this run's wall time the cut's alone.
-        bins = tempfile.mkdtemp(prefix=key + ".bins.", dir=self.cache_dir)
         command = [sys.executable, os.path.join(EXAMPLES_DIR, "run_tillage.py"), "--soil", self.soil,
-                   "--ranks", str(self.options.ranks), "--launcher", self.launcher,
-                   "--output-dir", output, "--cache-dir", bins]
+                   "--ranks", str(self.options.ranks), "--launcher", self.launcher, "--output-dir", output]
         if self.options.quick:
             command.append("--reduced")
         for name, value in sorted(inputs.items()):
             command += ["--var", name, value]
-        started = time.time()
-        try:
-            proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8",
-                                  errors="replace")
+        # A bin of its own, built in this run and removed after it: a bin left by an interrupted
+        # run would make this run's wall time the cut's alone.
+        with tempfile.TemporaryDirectory(prefix=key + ".bins.", dir=self.cache_dir) as bins:
+            started = time.time()
+            proc = subprocess.run(command + ["--cache-dir", bins], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                  encoding="utf-8", errors="replace")
             wall = time.time() - started
-        finally:
-            shutil.rmtree(bins, ignore_errors=True)
         if proc.returncode != 0:
             raise soil_tools.SoilError("run %s failed (rc %d): %s" % (key, proc.returncode, proc.stdout.strip()[-800:]),
                                        soil_tools.RUN_FAILURE)
