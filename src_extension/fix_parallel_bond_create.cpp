@@ -12,6 +12,7 @@
 #include "error.h"
 #include "fix_active_zone_mesh.h"
 #include "force.h"
+#include "input.h"
 #include "modify.h"
 #include "pair_gran.h"
 #include "soil_arguments.h"
@@ -48,7 +49,8 @@ FixParallelBondCreate::FixParallelBondCreate(LAMMPS *lmp, int narg, char **arg)
   : Fix(lmp, narg, arg), gapFraction(0.0), creationDone(false), creationPass(false),
     logging(false), modelParameters(NULL), modelTypes(0), forcePasses(0),
     totalsPass(-1), logRowsKept(-1), restartTimeOffset(0.0), restartTime(-1.0),
-    store(lmp), brokenBondLog(NULL)
+    store(lmp), periodic(domain->xperiodic || domain->yperiodic || domain->zperiodic), deleteBonds(false),
+    brokenBondLog(NULL)
 {
   for (int iarg = 3; iarg < narg; iarg += 2) {
     if (iarg + 1 >= narg)
@@ -82,6 +84,8 @@ FixParallelBondCreate::FixParallelBondCreate(LAMMPS *lmp, int narg, char **arg)
   peratom_freq = 1;
   restart_global = 1;
   restart_peratom = 1;
+  // A periodic box sends every ghost's owner coordinates each step; any other sends nothing.
+  comm_forward = periodic ? 3 : 0;
 
   grow_arrays(atom->nmax);
   atom->add_callback(0);
@@ -107,9 +111,22 @@ void FixParallelBondCreate::init()
 {
   PairGran *pair = static_cast<PairGran *>(force->pair_match("gran", 0));
   if (!pair || !(pair->contact_match("cohesion", "parallel_bond") ||
-                 pair->contact_match("cohesion", "parallel_bond/soil")))
+                 pair->contact_match("cohesion", "parallel_bond/soil"))) {
+    // A pair style replaced while the fix holds bonds: they would carry no load.
+    const double intact = globalCounts()[INTACT];
+    if (intact > 0.0) {
+      char message[512];
+      snprintf(message, sizeof(message),
+               "fix %s parallel_bond/create holds %.0f intact bonds, which the pair style does not "
+               "compute: define pair_style gran with 'cohesion parallel_bond' or "
+               "'cohesion parallel_bond/soil' again to keep them, or delete them with "
+               "'fix_modify %s delete_bonds yes' and 'unfix %s'",
+               id, intact, id, id);
+      error->all(FLERR, message);
+    }
     error->all(FLERR, "fix parallel_bond/create needs pair_style gran with "
                       "'cohesion parallel_bond' or 'cohesion parallel_bond/soil'");
+  }
   if (modify->n_fixes_style("parallel_bond/create") > 1)
     error->all(FLERR, "Only one fix parallel_bond/create may be defined");
   // A bond finds its partner atom by ID: the array map, as 'atom_modify map array' would set it
@@ -169,12 +186,40 @@ void FixParallelBondCreate::openBrokenBondLog()
 
 void FixParallelBondCreate::setup_pre_force(int)
 {
+  shareOwnerPositions();
   creationPass = !creationDone;
   // Only now do step and time step have their values for the run.
   if (restartTime >= 0.0) {
     restartTimeOffset = restartTime - update->get_cur_time();
     restartTime = -1.0;
   }
+}
+
+void FixParallelBondCreate::pre_force(int)
+{
+  shareOwnerPositions();
+}
+
+// Periodic box only: every atom's owner coordinates, a ghost's sent unshifted from its owner
+// (LIGGGHTS' ghost image carries them plus a box length, rounded), for periodicBondEnds.
+void FixParallelBondCreate::shareOwnerPositions()
+{
+  if (!periodic) return;
+  double **x = atom->x;
+  for (int i = 0; i < atom->nlocal; i++) std::copy(x[i], x[i] + 3, &ownerPositions[3 * static_cast<size_t>(i)]);
+  comm->forward_comm_fix(this);
+}
+
+int FixParallelBondCreate::pack_comm(int n, int *list, double *buffer, int, int *)
+{
+  for (int k = 0; k < n; k++) std::copy(&ownerPositions[3 * static_cast<size_t>(list[k])],
+                                        &ownerPositions[3 * static_cast<size_t>(list[k])] + 3, buffer + 3 * k);
+  return 3;  // values per atom, as LIGGGHTS' forward_comm_fix counts them
+}
+
+void FixParallelBondCreate::unpack_comm(int n, int first, double *buffer)
+{
+  std::copy(buffer, buffer + 3 * n, &ownerPositions[3 * static_cast<size_t>(first)]);
 }
 
 // The bonds' newest state goes into their atoms' records before atoms change rank or index.
@@ -233,6 +278,45 @@ void FixParallelBondCreate::post_run()
   // Between runs commands may delete or reorder atoms.
   store.storeListInRecords();
   writeBrokenBondLog();
+}
+
+// unfix, or the fix defined again with its ID (LIGGGHTS deletes the old one): the records of
+// the intact bonds would go with it. Both are input commands, run by every rank alike.
+void FixParallelBondCreate::pre_delete(bool unfixflag)
+{
+  if (!unfixflag) return;  // the end of the input or 'clear'
+  const double intact = globalCounts()[INTACT];
+  if (intact <= 0.0) return;
+  // 'unfix ID' has one argument, 'fix ID group style ...' at least three.
+  const bool unfixing = input->narg < 3;
+  char message[512];
+  if (deleteBonds) {
+    snprintf(message, sizeof(message), "%s %s deletes %.0f intact bonds (fix_modify %s delete_bonds yes)",
+             unfixing ? "unfix" : "defining again fix", id, intact, id);
+    if (comm->me == 0) error->warning(FLERR, message);
+    return;
+  }
+  if (unfixing)
+    snprintf(message, sizeof(message),
+             "unfix %s deletes %.0f intact bonds: keep the fix defined to keep them (it bonds only "
+             "once, at the first run), or give 'fix_modify %s delete_bonds yes' first to delete them",
+             id, intact, id);
+  else
+    snprintf(message, sizeof(message),
+             "fix %s parallel_bond/create defined again deletes its %.0f intact bonds (the new fix "
+             "bonds anew at the next run): keep the first definition to keep them, or give "
+             "'fix_modify %s delete_bonds yes' first to delete them",
+             id, intact, id);
+  error->all(FLERR, message);
+}
+
+int FixParallelBondCreate::modify_param(int narg, char **arg)
+{
+  if (strcmp(arg[0], "delete_bonds") != 0) return 0;
+  if (narg < 2 || (strcmp(arg[1], "yes") != 0 && strcmp(arg[1], "no") != 0))
+    error->all(FLERR, "Illegal fix_modify command: delete_bonds needs yes or no");
+  deleteBonds = strcmp(arg[1], "yes") == 0;
+  return 2;
 }
 
 bool FixParallelBondCreate::bondable(int i, int j) const
@@ -379,6 +463,7 @@ void FixParallelBondCreate::restart(char *buffer)
 void FixParallelBondCreate::grow_arrays(int nmax)
 {
   store.grow(nmax);
+  if (periodic) ownerPositions.resize(3 * static_cast<size_t>(nmax));
   vector_atom = store.intactBondCounts();
 }
 
@@ -429,5 +514,5 @@ int FixParallelBondCreate::maxsize_restart()
 
 double FixParallelBondCreate::memory_usage()
 {
-  return store.memoryUsage();
+  return store.memoryUsage() + ownerPositions.capacity() * sizeof(double);
 }

@@ -17,6 +17,7 @@ FixStyle(parallel_bond/create,FixParallelBondCreate)
 #include <vector>
 
 #include "atom.h"
+#include "domain.h"
 #include "fix.h"
 #include "parallel_bond_kernel.h"
 #include "parallel_bond_store.h"
@@ -34,12 +35,15 @@ class FixParallelBondCreate : public Fix {
   int setmask();
   void init();
   void setup_pre_force(int);
+  void pre_force(int);
   void setup(int);
   void setup_pre_exchange();
   void pre_exchange();
   void post_integrate();
   void end_of_step();
   void post_run();
+  void pre_delete(bool);
+  int modify_param(int, char **);
   double compute_vector(int);
   void write_restart(FILE *);
   void restart(char *);
@@ -47,6 +51,8 @@ class FixParallelBondCreate : public Fix {
   void copy_arrays(int, int, int);
   int pack_exchange(int, double *);
   int unpack_exchange(int, double *);
+  int pack_comm(int, int *, double *, int, int *);
+  void unpack_comm(int, int, double *);
   int pack_restart(int, double *);
   void unpack_restart(int, int);
   int size_restart(int);
@@ -60,6 +66,42 @@ class FixParallelBondCreate : public Fix {
   const soilbond::BondParameters &bondParameters(int itype, int jtype) const;
   // The bonds, and the list of them the last force computation advanced.
   ParallelBondStore &bondStore() { return store; }
+
+  // --- the positions a bond is computed from ----------------------------------
+  // True in a box periodic in any direction: bonds are then computed from owner coordinates.
+  bool periodicBox() const { return periodic; }
+  // Periodic box only: the two centres of the bond between atoms a and b (local indices, a the
+  // lower ID), as ends[0..2] and ends[3..5]: a's owner coordinates, and b's owner coordinates
+  // shifted by the box lengths that bring them nearest a's (the minimum image). Owner coordinates
+  // carry the same bits on every rank (a ghost's are sent unshifted), and the shift is a
+  // function of them alone, so every rank computes a bond across the boundary alike.
+  void periodicBondEnds(int a, int b, double *ends) const
+  {
+    const double *pa = &ownerPositions[3 * static_cast<size_t>(a)];
+    const double *pb = &ownerPositions[3 * static_cast<size_t>(b)];
+    const int periodicity[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+    for (int d = 0; d < 3; d++) {
+      const double length = domain->prd[d], delta = pb[d] - pa[d];
+      ends[d] = pa[d];
+      ends[3 + d] = pb[d];
+      if (periodicity[d] && delta > 0.5 * length) ends[3 + d] = pb[d] - length;
+      if (periodicity[d] && delta < -0.5 * length) ends[3 + d] = pb[d] + length;
+    }
+  }
+
+  // The two centres the bond between atoms a and b is computed from: their positions, or in a
+  // periodic box periodicBondEnds (written into ends).
+  void bondEnds(int a, int b, double *ends, const double *&endA, const double *&endB) const
+  {
+    if (!periodic) {
+      endA = atom->x[a];
+      endB = atom->x[b];
+      return;
+    }
+    periodicBondEnds(a, b, ends);
+    endA = ends;
+    endB = ends + 3;
+  }
 
   // --- called by the parallel-bond cohesion model ---------------------------
   // True during the one force computation in which bonds are created.
@@ -85,6 +127,7 @@ class FixParallelBondCreate : public Fix {
     double maxNormalStress, maxShearStress;
   };
   void writeBrokenBondLog();
+  void shareOwnerPositions();
   void openBrokenBondLog();
   void checkFiniteMotion() const;
   double currentTime() const;          // simulated time (s), across restarts
@@ -106,6 +149,9 @@ class FixParallelBondCreate : public Fix {
   double restartTimeOffset;             // (s) read_restart does not restore the time
   double restartTime;                   // (s) time of the restart file; < 0: none pending
   ParallelBondStore store;
+  bool periodic;                        // the box is periodic in some direction
+  bool deleteBonds;                     // fix_modify delete_bonds yes: unfix may delete intact bonds
+  std::vector<double> ownerPositions;   // periodic box only: 3 per owned and ghost atom
   std::vector<BrokenBond> brokenBonds;  // this rank's breaks since the last write
   FILE *brokenBondLog;
 };

@@ -114,7 +114,6 @@ void FixParallelBondVtk::collectBonds(std::vector<BondLine> &lines)
   const int *tag = atom->tag;
   const int *type = atom->type;
   const int *mask = atom->mask;
-  double **x = atom->x;
   const double *radius = atom->radius;
 
   for (size_t k = 0; k < store.size(); k++) {
@@ -132,8 +131,12 @@ void FixParallelBondVtk::collectBonds(std::vector<BondLine> &lines)
     BondLine line;
     line.tagA = tag[a];
     line.tagB = tag[b];
-    std::copy(x[a], x[a] + 3, line.pointA);
-    std::copy(x[b], x[b] + 3, line.pointB);
+    // In a periodic box B's image nearest A: a bond across the boundary is drawn across it.
+    double ends[6];
+    const double *pointA, *pointB;
+    bondFix->bondEnds(a, b, ends, pointA, pointB);
+    std::copy(pointA, pointA + 3, line.pointA);
+    std::copy(pointB, pointB + 3, line.pointB);
     line.normalForce = -state.normalForce;
     line.shearForce = soilbond::norm(state.shearForce);
     line.sigmaRatio =

@@ -85,13 +85,10 @@ class ParallelBondCohesion : public CohesionModelBase {
   void connectToProperties(PropertyRegistry &registry)
   {
     if (isWall) return;
-    // A ghost image carries its owner's position plus a box length, rounded: two ranks would not
-    // agree bit for bit on a bond across the boundary, so they could break it on different steps.
-    if (domain->xperiodic || domain->yperiodic || domain->zperiodic) {
+    if (domain->triclinic && (domain->xperiodic || domain->yperiodic || domain->zperiodic)) {
       char message[256];
-      snprintf(message, sizeof(message),
-               "%s does not support periodic boundaries (a bond across one would not be computed "
-               "alike on every MPI rank): use 'boundary f f f' or walls", modelName);
+      snprintf(message, sizeof(message), "%s: bonds across the boundaries of a periodic triclinic box are "
+               "not supported: use an orthogonal box", modelName);
       error->all(FLERR, message);
     }
     ntypes = atom->ntypes;
@@ -363,6 +360,7 @@ class ParallelBondCohesion : public CohesionModelBase {
       bondReach = (comm->cutghostuser - neighbor->skin) / (2.0 * maxRadius);
     const double guard = 1.0 + kReachGuardFraction * (bondReach - 1.0);
     reachGuardSq = guard * guard;
+    checkPeriodicLengths();
     if (comm->me == 0) {
       char message[256];
       snprintf(message, sizeof(message),
@@ -370,6 +368,23 @@ class ParallelBondCohesion : public CohesionModelBase {
                bondReach, guard, comm->cutghostuser);
       if (screen) fputs(message, screen);
       if (logfile) fputs(message, logfile);
+    }
+  }
+
+  // A bond across a periodic boundary is computed with the image of B nearest A: that image is
+  // unique while every periodic box length exceeds twice the longest bond (the bonds' reach).
+  void checkPeriodicLengths()
+  {
+    const int periodicity[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+    const double longest = bondReach * 2.0 * maxRadius;
+    for (int d = 0; d < 3; d++) {
+      if (!periodicity[d] || domain->prd[d] > 2.0 * longest) continue;
+      char message[512];
+      snprintf(message, sizeof(message),
+               "%s: the periodic box length in %c, %g m, must exceed twice the bonds' reach, "
+               "2 x %g m, so that a bond across the boundary has one nearest image: enlarge the box",
+               modelName, "xyz"[d], domain->prd[d], longest);
+      error->all(FLERR, message);
     }
   }
 
@@ -437,7 +452,8 @@ class ParallelBondCohesion : public CohesionModelBase {
     if (store.holdsBond(data.i, tag[data.j])) return;
     const int a = tag[data.i] < tag[data.j] ? data.i : data.j;
     const int b = a == data.i ? data.j : data.i;
-    const soilbond::BondState state = soilbond::createBond(kinematics(a), kinematics(b));
+    double ends[6];
+    const soilbond::BondState state = soilbond::createBond(kinematics(a, b, ends, 0), kinematics(a, b, ends, 1));
     // A pure function of the IDs: every rank draws the same factor for the bond.
     const double factor = scatter.distribution != soilbond::StrengthScatter::None
                               ? soilbond::bondStrengthFactor(scatter, tag[a], tag[b])
@@ -448,9 +464,15 @@ class ParallelBondCohesion : public CohesionModelBase {
     if (a < nlocal) bondFix->recordCreatedBond();
   }
 
-  soilbond::ParticleKinematics kinematics(int i) const
+  // Atom a (side 0) or b (side 1) of the bond between a and b as the kernel computes it: in a
+  // periodic box at the bond's ends (FixParallelBondCreate::periodicBondEnds, written into ends
+  // by either call), else at the atom's own position.
+  soilbond::ParticleKinematics kinematics(int a, int b, double *ends, int side) const
   {
-    const soilbond::ParticleKinematics k = {atom->x[i], atom->v[i], atom->omega[i], atom->radius[i]};
+    const int i = side == 0 ? a : b;
+    const double *endA, *endB;
+    bondFix->bondEnds(a, b, ends, endA, endB);
+    const soilbond::ParticleKinematics k = {side == 0 ? endA : endB, atom->v[i], atom->omega[i], atom->radius[i]};
     return k;
   }
 
@@ -483,6 +505,8 @@ class ParallelBondCohesion : public CohesionModelBase {
     const soilbond::BondParameters *typePairs = &parameters[0];
     const int typeStride = ntypes + 1;
     const bool applying = applyForces, tallying = applyForces && pair->evflag;
+    const bool periodic = bondFix->periodicBox();
+    double ends[6];
     const soilbond::BondStateArrays states = store.stateArrays();
     const size_t total = store.size();
     for (size_t first = 0; first < total; first += soilbond::BondBatch::kCapacity) {
@@ -490,8 +514,14 @@ class ParallelBondCohesion : public CohesionModelBase {
       for (int lane = 0; lane < count; lane++) {
         const size_t k = first + lane;
         const int a = store.atomA(k), b = store.atomB(k);
-        const soilbond::ParticleKinematics kinematicsA = {position + 3 * a, velocity + 3 * a, spin + 3 * a, radius[a]};
-        const soilbond::ParticleKinematics kinematicsB = {position + 3 * b, velocity + 3 * b, spin + 3 * b, radius[b]};
+        const double *positionA = position + 3 * a, *positionB = position + 3 * b;
+        if (periodic) {
+          bondFix->periodicBondEnds(a, b, ends);
+          positionA = ends;
+          positionB = ends + 3;
+        }
+        const soilbond::ParticleKinematics kinematicsA = {positionA, velocity + 3 * a, spin + 3 * a, radius[a]};
+        const soilbond::ParticleKinematics kinematicsB = {positionB, velocity + 3 * b, spin + 3 * b, radius[b]};
         // Without scatter the constant 1: the kernel's strength products fold away.
         batch.setLane(lane, kinematicsA, kinematicsB, typePairs[type[a] * typeStride + type[b]],
                       kScatter ? store.strengthFactor(k) : 1.0);
@@ -523,9 +553,12 @@ class ParallelBondCohesion : public CohesionModelBase {
             torque[3 * b + d] += relax * batch.torqueOnB(lane, d);
           }
         }
-        if (tallying)
+        if (tallying) {
+          const double *endA, *endB;
+          bondFix->bondEnds(a, b, ends, endA, endB);
           pair->ev_tally_xyz(a, b, nlocal, 0, 0.0, 0.0, batch.forceOnA(lane, 0), batch.forceOnA(lane, 1),
-                             batch.forceOnA(lane, 2), x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
+                             batch.forceOnA(lane, 2), endA[0] - endB[0], endA[1] - endB[1], endA[2] - endB[2]);
+        }
       }
     }
   }
@@ -536,7 +569,8 @@ class ParallelBondCohesion : public CohesionModelBase {
                                       bool beyondReach)
   {
     const int a = store.atomA(k), b = store.atomB(k);
-    const soilbond::ParticleKinematics kinematicsA = kinematics(a), kinematicsB = kinematics(b);
+    double ends[6];
+    const soilbond::ParticleKinematics kinematicsA = kinematics(a, b, ends, 0), kinematicsB = kinematics(a, b, ends, 1);
     const soilbond::BondParameters &params = pairParameters(atom->type[a], atom->type[b]);
     const soilbond::BondGeometry geometry =
         soilbond::makeBondGeometry(params.bondRadiusMultiplier, kinematicsA.radius, kinematicsB.radius);
@@ -585,7 +619,18 @@ class ParallelBondCohesion : public CohesionModelBase {
   {
     if (!bondFix->bondable(data.i, data.j)) return false;
     const double gapLimit = (1.0 + bondFix->bondingGap()) * data.radsum;
-    return data.rsq <= gapLimit * gapLimit;
+    double distanceSq = data.rsq;
+    if (bondFix->periodicBox()) {
+      // From the bond's ends: the pair loop's distance to a ghost image differs by rounding
+      // between the two ranks, which must agree on a pair at the gap limit.
+      double ends[6];
+      const int *tag = atom->tag;
+      const int a = tag[data.i] < tag[data.j] ? data.i : data.j;
+      bondFix->periodicBondEnds(a, a == data.i ? data.j : data.i, ends);
+      distanceSq = 0.0;
+      for (int d = 0; d < 3; d++) distanceSq += (ends[3 + d] - ends[d]) * (ends[3 + d] - ends[d]);
+    }
+    return distanceSq <= gapLimit * gapLimit;
   }
 
   void recordBreak(const soilbond::BondLoads &loads, const soilbond::ParticleKinematics &a,
@@ -602,6 +647,12 @@ class ParallelBondCohesion : public CohesionModelBase {
     const double fromA = 0.5 * (distance + a.radius - b.radius) / distance;
     double centre[3];
     for (int d = 0; d < 3; d++) centre[d] = a.position[d] + fromA * centreLine[d];
+    // Across a periodic boundary the centre may lie beyond it: logged inside the box.
+    const int periodicity[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+    for (int d = 0; d < 3; d++) {
+      if (periodicity[d] && centre[d] >= domain->boxhi[d]) centre[d] -= domain->prd[d];
+      if (periodicity[d] && centre[d] < domain->boxlo[d]) centre[d] += domain->prd[d];
+    }
     bondFix->recordBrokenBond(loads.breakMode, tagA, tagB, centre, loads.maxNormalStress,
                               loads.maxShearStress);
   }

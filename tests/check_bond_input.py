@@ -12,7 +12,8 @@ BAD_INPUTS = [
     ({"createArgs": "gap"}, "keyword without value"),
     ({"createArgs": "spacing 0.1"}, "unknown keyword 'spacing'"),
     ({"timeStep": 1e-2}, "is above the critical time step of the bonded particles"),
-    ({"boundaryStyle": "p f f"}, "does not support periodic boundaries"),
+    # A periodic box must hold one nearest image of every bond: 0.016 m < 2 x 0.0103 m.
+    ({"boundaryStyle": "p f f", "boxHalf": 0.008}, "the periodic box length in x, 0.016 m, must exceed twice the bonds' reach"),
     ({"cohesionModel": "off"}, "fix parallel_bond/create needs pair_style gran with 'cohesion parallel_bond'"),
     ({"cohesionModel": "parallel_bond bending maybe"}, "unknown option or wrong keyword order: 'maybe'"),
 ]
@@ -25,6 +26,9 @@ def test():
     # The bonds' reach is the ghost cutoff the model sets, guarded at run time: any skin will do.
     workdir = decktest.run("bond_input.in", {"skin": 1e-6}, "launcher")
     decktest.require(True, "a neighbour skin of 1e-6 m runs (no static reach rule)")
+    decktest.cleanup(workdir)
+    workdir = decktest.run("bond_input.in", {"boundaryStyle": "p p p", "boxHalf": 0.011}, "launcher")
+    decktest.require(True, "a periodic box of 0.022 m, twice the bonds' reach and more, runs")
     decktest.cleanup(workdir)
     for variables, message in BAD_INPUTS:
         workdir = decktest.run("bond_input.in", variables, "launcher", expect_error=message)

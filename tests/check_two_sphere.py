@@ -7,6 +7,10 @@ compared with the closed forms of Potyondy & Cundall (2004):
                keeps kinetic + bond energy within 1e-6 over 1e5 steps
   no_reform    a broken bond never re-forms when the spheres touch again
   moments_off  'bending off' / 'twisting off' transmit no such moment and never break by it
+  periodic_tension, periodic_shear, periodic_bending, periodic_twist
+               the same break in a box periodic in x, y and z, the bond across the boundary of
+               each axis in turn (the closed forms' axes turned onto it), on 1 and 2 ranks (the
+               ranks split along that axis): the closed forms, and the same log on 1 and 2 ranks
 Usage: check_two_sphere.py SUBTEST"""
 import math
 import sys
@@ -66,8 +70,24 @@ MODES = {
 }
 
 
+# The frame of a run: the closed forms' x, y, z (x along the bond) are the deck's axes
+# AXIS, AXIS + 1, AXIS + 2 (cyclic, a rotation: moments keep their sign); with PERIODIC the box is
+# periodic and the bond crosses the boundary of axis AXIS.
+FRAME = {"axis": 0, "periodic": False}
+BOX_LENGTH = 0.1  # m: two_sphere_common.in's box, -0.05..0.05 in each axis
+
+
+def to_deck(v):
+    """A vector of the closed forms' frame in the deck's axes."""
+    deck = [0.0] * 3
+    for c in range(3):
+        deck[(FRAME["axis"] + c) % 3] = v[c]
+    return deck
+
+
 def vector(row, quantity, atom):
-    return [row["%s%s%d" % (quantity, axis, atom)] for axis in "xyz"]
+    deck = [row["%s%s%d" % (quantity, axis, atom)] for axis in "xyz"]
+    return [deck[(FRAME["axis"] + c) % 3] for c in range(3)]
 
 
 def dot(a, b):
@@ -91,16 +111,42 @@ def unit(a):
 
 
 def centre_line(row):
-    return minus(vector(row, "", 2), vector(row, "", 1))
+    line = minus(vector(row, "", 2), vector(row, "", 1))
+    if FRAME["periodic"]:  # B's image nearest A
+        line[0] -= BOX_LENGTH * round(line[0] / BOX_LENGTH)
+    return line
+
+
+def frame_variables(ranks):
+    """Deck variables of the frame: in the periodic one, A just inside the upper boundary of the
+    axis, B across it (given wrapped), and on 2 ranks the ranks split along the axis, so that each
+    owns one sphere and sees the other as a ghost image."""
+    if not FRAME["periodic"]:
+        return {}
+    a = [BOX_LENGTH / 2 - 0.4 * DISTANCE_0, 0.0, 0.0]
+    b = [a[0] + DISTANCE_0 - BOX_LENGTH, 0.0, 0.0]
+    grid = ["2" if ranks == 2 else "1"] + ["1", "1"]
+    variables = {"boundaryStyle": "p p p", "processorGrid": " ".join(to_deck(grid))}
+    for name, centre in (("a", to_deck(a)), ("b", to_deck(b))):
+        variables.update({name + axis: value for axis, value in zip("xyz", centre)})
+    return variables
 
 
 def run(deck, **variables):
     """Runs a two-sphere deck; returns its pair.dat as a list of rows and its broken-bond log."""
-    workdir = decktest.run(deck, dict(PARAMETERS, **variables), "launcher")
+    return run_deck(deck, 1, **variables)[:2]
+
+
+def run_deck(deck, ranks, **variables):
+    """run on that many ranks; also returns the broken-bond log's text."""
+    variables = dict(PARAMETERS, **dict(variables, **frame_variables(ranks)))
+    workdir = decktest.run(deck, variables, "launcher", ranks)
     table = decktest.read_table(workdir + "/pair.dat")
     log = decktest.read_csv(workdir + "/broken.csv")
+    with open(workdir + "/broken.csv") as handle:
+        text = handle.read()
     decktest.cleanup(workdir)
-    return [dict(zip(table, values)) for values in zip(*table.values())], log
+    return [dict(zip(table, values)) for values in zip(*table.values())], log, text
 
 
 def loading_rate(mode):
@@ -167,15 +213,20 @@ def require_no_load(rows, what):
     decktest.require(largest == 0.0, "no force or torque on B %s (largest %g)" % (what, largest))
 
 
-def check_break(mode):
+def check_break(mode, ranks=1):
+    """Checks the break against the closed forms; returns the broken-bond log's text."""
     closed, spring, strength, stress_column = MODES[mode]
     steps = int(1.2 * BREAK_STEP)
     if mode in ("tension", "shear"):
         velocity = loading_rate(mode)
-        rows, log = run("two_sphere_translate.in", vx=velocity if mode == "tension" else 0,
-                        vy=velocity if mode == "shear" else 0, vz=0, steps=steps)
+        motion = to_deck([velocity if mode == "tension" else 0, velocity if mode == "shear" else 0, 0])
+        rows, log, text = run_deck("two_sphere_translate.in", ranks, vx=motion[0], vy=motion[1], vz=motion[2],
+                              steps=steps)
     else:
-        rows, log = run("two_sphere_rotate.in", **rotation_variables(mode, steps))
+        variables = rotation_variables(mode, steps)
+        axis = to_deck([variables["axisX"], variables["axisY"], variables["axisZ"]])
+        variables.update(axisX=axis[0], axisY=axis[1], axisZ=axis[2])
+        rows, log, text = run_deck("two_sphere_rotate.in", ranks, **variables)
     index, record = break_index(rows, log, mode)
     # The load the intact bond would carry at the break step, from the last two intact steps.
     measured = 2 * restoring_load(mode, rows[index - 1])[0] - restoring_load(mode, rows[index - 2])[0]
@@ -196,6 +247,16 @@ def check_break(mode):
         decktest.require(force < 1e-6 * TAU * BOND_AREA,
                          "%s: pure moment, no force on B while intact (%g N)" % (mode, force))
     require_no_load(rows[index:], "after the break")
+    return text
+
+
+def check_periodic_break(mode):
+    FRAME["periodic"] = True
+    for axis in range(3):
+        FRAME["axis"] = axis
+        logs = [check_break(mode, ranks) for ranks in (1, 2)]
+        decktest.require(logs[0] == logs[1], "%s across the periodic %s boundary: the same broken-bond "
+                         "log on 1 and 2 ranks" % (mode, "xyz"[axis]))
 
 
 def check_oscillation():
@@ -307,6 +368,7 @@ SUBTESTS = {
     "no_reform": check_no_reform,
     "moments_off": check_moments_off,
 }
+SUBTESTS.update({"periodic_" + mode: (lambda mode=mode: check_periodic_break(mode)) for mode in MODES})
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in SUBTESTS:

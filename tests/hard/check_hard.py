@@ -50,8 +50,10 @@ def kinetic_energy(spheres):
 
 
 def write_data(path, spheres, ntypes, margin):
-    low = [min(s.position[k] - s.radius for s in spheres) - margin for k in range(3)]
-    high = [max(s.position[k] + s.radius for s in spheres) + margin for k in range(3)]
+    """margin (m): beyond the spheres on every side, or one per axis (x, y, z)."""
+    margins = margin if isinstance(margin, tuple) else (margin,) * 3
+    low = [min(s.position[k] - s.radius for s in spheres) - margins[k] for k in range(3)]
+    high = [max(s.position[k] + s.radius for s in spheres) + margins[k] for k in range(3)]
     with open(path, "w") as handle:
         handle.write("hard-case spheres (tests/hard/check_hard.py)\n\n%d atoms\n%d atom types\n"
                      % (len(spheres), ntypes))
@@ -192,9 +194,9 @@ def require_breaks_logged_once(result, what):
     return rows
 
 
-def require_same_logs(deck, spheres, variables, reference, what):
+def require_same_logs(deck, spheres, variables, reference, what, margin=0.05):
     for ranks in RANK_COUNTS[1:]:
-        result = run_scene(deck, spheres, variables, ranks)
+        result = run_scene(deck, spheres, variables, ranks, margin=margin)
         decktest.require(result.log == reference.log,
                          "%s: broken-bond log on %d ranks identical to 1 rank" % (what, ranks))
         decktest.cleanup(result.workdir)
@@ -278,15 +280,34 @@ def check_non_finite():
 
 # --- case 10: periodic boundaries ----------------------------------------------------------------
 
+RING_SPEED = 0.02  # m/s: amplitude of the ring's initial velocities, enough to break bonds
+
+
 def check_periodic():
-    spheres, variables = bar_scene()
-    variables = dict(variables, boundary="p f f", dt=1e-6, steps=10)
-    for ranks in (1, 2):
-        workdir = run_scene("periodic.in", spheres, variables, ranks, margin=0.0,
-                            expect_error="does not support periodic boundaries")
-        decktest.require(not energy_rows_written(workdir),
-                         "periodic box refused before the first step on %d ranks" % ranks)
-        decktest.cleanup(workdir)
+    """The bar of case 4 closed into a ring across a periodic x boundary (the box one spacing
+    longer than the bar, so the last sphere bonds to the first), given pseudo-random velocities:
+    every bond, the one across the boundary too, is created, bonds break, every break is logged
+    once, and the log is the same on 1, 2 and 4 ranks."""
+    bar, variables = bar_scene()
+    spheres = [Sphere(1, s.diameter, s.density, s.position,
+                      velocity=tuple(wiggle(n, k, RING_SPEED) for k in range(3)))
+               for n, s in enumerate(bar)]
+    variables = dict(variables, boundary="p f f", dt=BAR_STEP_FRACTION * model_critical_step(
+        "prestretched_bar.in", bar, variables), steps=4000)
+    margin = ((BAR_SPACING - BAR_DIAMETER) / 2, 0.05, 0.05)  # box length in x: BAR_SPHERES spacings
+    result = run_scene("periodic.in", spheres, variables, margin=margin)
+    require_finite(result, "periodic ring")
+    text = screen_text(result.workdir)
+    created = re.search(r"^\s*0\s+%d\s+\S+\s+\S+\s+\S+\s+(\d+)" % BAR_SPHERES, text, re.M)
+    decktest.require(created and int(created.group(1)) == BAR_SPHERES,
+                     "periodic ring: %d intact bonds at step 0 (%s), the one across the boundary included"
+                     % (BAR_SPHERES, created.group(1) if created else "none"))
+    rows = require_breaks_logged_once(result, "periodic ring")
+    figure("periodic ring: %d of %d bonds broke (modes %s)"
+           % (len(rows), BAR_SPHERES, ",".join(sorted(set(r["mode"] for r in rows)))))
+    decktest.require(rows, "the periodic ring breaks")
+    require_same_logs("periodic.in", spheres, variables, result, "periodic ring", margin)
+    decktest.cleanup(result.workdir)
 
 
 # --- case 2 and 3: the polydisperse block --------------------------------------------------------
