@@ -11,6 +11,11 @@ compared with the closed forms of Potyondy & Cundall (2004):
                the same break in a box periodic in x, y and z, the bond across the boundary of
                each axis in turn (the closed forms' axes turned onto it), on 1 and 2 ranks (the
                ranks split along that axis): the closed forms, and the same log on 1 and 2 ranks
+  periodic_image  an oblique bonded pair in free motion across the x boundary of a box 0..0.1 m, at
+               centres where B's image x + L rounds otherwise than A's x - L (so the two ranks'
+               own ghost images give two different centre lines), on 1 and 2 ranks (one sphere
+               each): at every step the force on B is bit for bit minus the force on A, and every
+               position, velocity, force and torque is the 1-rank run's bit for bit
 Usage: check_two_sphere.py SUBTEST"""
 import math
 import sys
@@ -259,6 +264,65 @@ def check_periodic_break(mode):
                          "log on 1 and 2 ranks" % (mode, "xyz"[axis]))
 
 
+# periodic_image: x of A and B (m) in the box 0..L, L = 0.1 m. Rounded in the last bits, the
+# centre line differs between (x_B + L) - x_A (B's image, on A's rank) and x_B - (x_A - L)
+# (A's image, on B's rank); the test checks that the centres are such a case.
+IMAGE_BOX = (0.0, 0.1)
+IMAGE_CENTRES = {"ax": 0.0974, "ay": 0.05, "az": 0.05, "bx": 0.0028, "by": 0.0551, "bz": 0.0449}
+IMAGE_MOTION = {"vAx": -0.004, "vAy": 0.011, "vAz": 0.006, "vBx": 0.009, "vBy": -0.003, "vBz": -0.007,
+                "wAx": 3.0, "wAy": -2.0, "wAz": 5.0, "wBx": -4.0, "wBy": 1.0, "wBz": 2.5}
+IMAGE_STEPS = 300
+IMAGE_COLUMNS = ("x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "tqx", "tqy", "tqz")
+
+
+def read_dump(path):
+    """[{atom id: {column: value}}] per dumped step of a LIGGGHTS dump custom text file."""
+    with open(path) as handle:
+        lines = handle.read().splitlines()
+    frames, k = [], 0
+    while k < len(lines):
+        count = int(lines[k + 3])
+        columns = lines[k + 8].split()[2:]
+        atoms = {}
+        for line in lines[k + 9:k + 9 + count]:
+            row = dict(zip(columns, (float(v) for v in line.split())))
+            atoms[int(row["id"])] = row
+        frames.append(atoms)
+        k += 9 + count
+    return frames
+
+
+def check_periodic_image():
+    length = IMAGE_BOX[1] - IMAGE_BOX[0]
+    a, b = IMAGE_CENTRES["ax"], IMAGE_CENTRES["bx"]
+    decktest.require((b + length) - a != b - (a - length),
+                     "the centres round: (x_B + L) - x_A = %r, x_B - (x_A - L) = %r"
+                     % ((b + length) - a, b - (a - length)))
+    runs = {}
+    for ranks in (1, 2):
+        variables = dict(PARAMETERS, boundaryStyle="p p p", processorGrid="%d 1 1" % ranks, boxLow=IMAGE_BOX[0],
+                         boxHigh=IMAGE_BOX[1], steps=IMAGE_STEPS, **dict(IMAGE_CENTRES, **IMAGE_MOTION))
+        workdir = decktest.run("two_sphere_periodic_image.in", variables, "launcher", ranks)
+        frames = read_dump(workdir + "/forces.dump")
+        rows = decktest.read_table(workdir + "/pair.dat")
+        decktest.cleanup(workdir)
+        decktest.require(len(frames) == IMAGE_STEPS + 1 and all(i == 1 for i in rows["intact"]),
+                         "%d ranks: one intact bond over %d dumped steps" % (ranks, len(frames)))
+        runs[ranks] = frames
+    force = max(abs(f[1]["fx"]) + abs(f[1]["fy"]) + abs(f[1]["fz"]) for f in runs[1])
+    decktest.require(force > 0, "the bond carries a force (largest |fx|+|fy|+|fz| on A %g N)" % force)
+    for ranks, frames in runs.items():
+        # == on finite doubles is bit for bit, but for the sign of a zero (the bond's first step).
+        opposite = [step for step, f in enumerate(frames)
+                    if any(not f[2][c] == -f[1][c] for c in ("fx", "fy", "fz"))]
+        decktest.require(not opposite, "%d ranks: the force on B is minus the force on A bit for bit at every "
+                         "step (differs at %d steps, first %s)" % (ranks, len(opposite), opposite[:1]))
+    differing = [(step, atom, c) for step, (one, two) in enumerate(zip(runs[1], runs[2])) for atom in (1, 2)
+                 for c in IMAGE_COLUMNS if one[atom][c].hex() != two[atom][c].hex()]
+    decktest.require(not differing, "2 ranks give the 1-rank positions, velocities, forces and torques bit "
+                     "for bit (differ: %d values, first %s)" % (len(differing), differing[:1]))
+
+
 def check_oscillation():
     spring = PARAMETERS["bondKn"] * BOND_AREA  # N/m
     reduced_mass = MASS_A * MASS_B / (MASS_A + MASS_B)  # kg
@@ -367,6 +431,7 @@ SUBTESTS = {
     "oscillation": check_oscillation,
     "no_reform": check_no_reform,
     "moments_off": check_moments_off,
+    "periodic_image": check_periodic_image,
 }
 SUBTESTS.update({"periodic_" + mode: (lambda mode=mode: check_periodic_break(mode)) for mode in MODES})
 

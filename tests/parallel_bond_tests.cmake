@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 # Deck tests of cohesion parallel_bond, fix parallel_bond/create and fix parallel_bond/vtk.
 foreach(subtest IN ITEMS tension shear bending twist oscillation no_reform moments_off
-                periodic_tension periodic_shear periodic_bending periodic_twist)
+                periodic_tension periodic_shear periodic_bending periodic_twist periodic_image)
   soil_deck_test(parallel_bond.two_sphere_${subtest} check_two_sphere.py ${subtest})
 endforeach()
 soil_deck_test(parallel_bond.bonded_block_mpi_and_restart check_bonded_block.py)
