@@ -5,7 +5,7 @@ beside the Universal Earthmoving Equation's, for the coarse or the fine soil.
 
     python3 examples/run_tillage.py --soil coarse [--ranks 2] [--var NAME VALUE ...]
         [--launcher PATH] [--blade PATH] [--uee PATH] [--output-dir DIR]
-        [--cache-dir DIR] [--reduced] [--bin-ranks N]
+        [--cache-dir DIR] [--reduced] [--bin-ranks N] [--scene narrow|wide-slice]
 
 The deck's inputs, their units and defaults are read from the decks themselves
 (examples/<soil>_soil/soil.in and examples/common/*_inputs.in, soil_properties.in,
@@ -31,6 +31,7 @@ import tempfile
 import time
 
 import soil_tools
+import wide_slice
 from soil_tools import SoilError
 
 EXAMPLES_DIR = os.path.dirname(os.path.abspath(__file__))
@@ -374,10 +375,11 @@ def case_inputs(soil, variables, ranks, reduced):
     return given, check_variables(soil, given)
 
 
-def fresh_output_dir(output_dir, soil, reduced):
+def fresh_output_dir(output_dir, soil, reduced, scene="narrow"):
     """The case's output folder, without the result or VTK frames of an earlier case."""
     output_dir = os.path.abspath(output_dir or os.path.join(
-        EXAMPLES_DIR, "output", "%s_soil%s" % (soil, "_reduced" if reduced else "")))
+        EXAMPLES_DIR, "output", "%s_soil%s%s" % (soil, "_wide_slice" if scene == "wide-slice" else "",
+                                                 "_reduced" if reduced else "")))
     os.makedirs(output_dir, exist_ok=True)
     shutil.rmtree(os.path.join(output_dir, "vtk"), ignore_errors=True)
     if os.path.exists(os.path.join(output_dir, "result.json")):
@@ -404,14 +406,16 @@ def cut_summary(lines, log_path):
 
 
 def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
-             output_dir=None, cache_dir=None, reduced=False, report=print, bin_ranks=None):
+             output_dir=None, cache_dir=None, reduced=False, report=print, bin_ranks=None, scene="narrow"):
     """Runs one tillage case and returns a dict of results: the steady draught
     (draught_mean_N, draught_std_N, its window and sample count), vertical
     mean, bulk density, particle counts, UEE draughts, wall times, file paths.
     Raises soil_tools.SoilError on failure (exit_code 2: bad input or a missing
     tool; 1: a run failed). bin_ranks: the ranks that settle and bond the bin (default
-    `ranks`), so that cuts on different numbers of ranks can start from one bin."""
+    `ranks`), so that cuts on different numbers of ranks can start from one bin. scene: narrow,
+    or wide-slice (examples/wide_slice.py)."""
     given, classes = case_inputs(soil, variables, ranks, reduced)
+    given = wide_slice.scene_variables(scene, given, variables or {}, reduced)
     bin_ranks = ranks if bin_ranks is None else bin_ranks
     if int(bin_ranks) < 1:
         raise SoilError("--bin-ranks must be >= 1 (got %s)" % bin_ranks)
@@ -419,7 +423,7 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
     blade = soil_tools.find_tool("blade", blade)
     uee = soil_tools.find_tool("uee", uee)
     soil_tools.mpirun(ranks)  # mpirun is there
-    output_dir = fresh_output_dir(output_dir, soil, reduced)
+    output_dir = fresh_output_dir(output_dir, soil, reduced, scene)
     cache_dir = os.path.abspath(cache_dir or os.environ.get("SOIL_BIN_CACHE") or
                                 os.path.join(EXAMPLES_DIR, "output", "bins"))
     deck_variables = dict(given, soilBlade=blade, soilUee=uee)
@@ -438,8 +442,8 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
         bin_lines = handle.read().splitlines()
     solutions = uee_solutions(uee, classes, given)
     result = dict(cut_summary(lines, cut_log), **{
-        "soil": soil, "reduced": reduced, "variables": given, "ranks": ranks,
-        "uee_draught_N": uee_column(solutions, "F_N"), "bin_dir": bin_dir,
+        "soil": soil, "reduced": reduced, "scene": scene, "variables": given, "ranks": ranks,
+        "uee_draught_N": wide_slice.uee_models(scene, uee_column(solutions, "F_N")), "bin_dir": bin_dir,
         "bin_wall_s": bin_seconds, "cut_wall_s": cut_seconds,
         "bin_loops": soil_tools.loop_statistics(bin_lines), "cut_loops": soil_tools.loop_statistics(lines),
         "series_csv": os.path.join(output_dir, "tillage.csv"),
@@ -461,6 +465,8 @@ def steady_draught(soil, variables=None, **options):
 
 
 def uee_line(model, name, draught, mean):
+    if draught == wide_slice.NOT_APPLICABLE:
+        return "UEE draught %-7s %s" % (model, draught)
     if isinstance(draught, str):
         return "UEE draught %-7s not defined for these inputs: %s" % (model, draught)
     return "UEE draught %-7s %8.1f N  (%s)  DEM/UEE %.2f" % (model, draught, name, mean / draught)
@@ -491,8 +497,10 @@ def summary(result):
     mean, uee = result["draught_mean_N"], result["uee_draught_N"]
     start, end = result["steady_window_m"]
     lines = [
-        "%s soil%s: %d particles, bulk density %.0f kg/m^3 (core; whole bin %.0f), particle density %.0f kg/m^3"
-        % (result["soil"], " (reduced scene)" if result["reduced"] else "", result["particles"],
+        "%s soil%s%s: %d particles, bulk density %.0f kg/m^3 (core; whole bin %.0f), particle density %.0f kg/m^3"
+        % (result["soil"], " (reduced scene)" if result["reduced"] else "",
+           ", wide slice %s m periodic in y" % v["binWidth"] if result.get("scene") == "wide-slice" else "",
+           result["particles"],
            result["bulk_density_core_kg_m3"], result["bulk_density_bin_kg_m3"], result["particle_density_kg_m3"]),
         "DEM steady draught  %8.1f N  (std %.1f N over %d samples of %g s, blade edge %.3g-%.3g m; vertical %.1f N)"
         % (mean, result["draught_std_N"], result["steady_samples"], result["output_interval_s"], start, end,
@@ -528,9 +536,12 @@ def main(argv=None):
     parser.add_argument("--cache-dir", help="settled bins (default $SOIL_BIN_CACHE or examples/output/bins)")
     parser.add_argument("--reduced", action="store_true", help="the small test scene")
     parser.add_argument("--bin-ranks", type=int, help="MPI ranks of the bin stage (default --ranks)")
+    parser.add_argument("--scene", default="narrow", choices=wide_slice.SCENES,
+                        help="narrow (default): the bin with side walls; wide-slice: periodic across its width, "
+                             "the blade spanning it (a slice of a wide blade)")
     args = parser.parse_args(argv)
     result = run_case(args.soil, dict(args.var), args.ranks, args.launcher, args.blade, args.uee,
-                      args.output_dir, args.cache_dir, args.reduced, bin_ranks=args.bin_ranks)
+                      args.output_dir, args.cache_dir, args.reduced, bin_ranks=args.bin_ranks, scene=args.scene)
     print(summary(result))
     return 0
 

@@ -466,6 +466,10 @@ def analyse(dump_path, broken_csv, interval_s, scene, betas, output_dir, vtk=Fal
     """Writes furrow.csv, furrow_profile.csv, disturbance.csv and the three PNGs
     (and vtk/displacement.vtu with vtk) into output_dir; returns the figures and
     paths. betas: the UEE's beta* (deg) {"narrow": , "wide": }, None where none."""
+    if scene.blade_width >= scene.bin_width:
+        # A slice of a wide blade (periodic width): positions wrap across y, nothing lies beside it.
+        raise ResponseError("the blade spans the bin's width (a slice of a wide blade): the furrow, ridges, "
+                            "throw and rupture distance need soil beside the blade and unwrapped positions")
     snap = match_snapshots(dump_path)
     rows, y_centres, before, after = furrow_stations(snap, scene)
     x_edges, y_edges, change = heave_map(snap, scene)

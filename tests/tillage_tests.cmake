@@ -9,3 +9,6 @@ soil_deck_test(tillage.reduced_scene check_tillage_reduced.py)
 soil_deck_test(tillage.soil_response_geometry check_soil_response.py)
 # The decks' resolution presets (-var preset) on the bin stage of a small bin.
 soil_deck_test(tillage.presets check_presets.py)
+# The wide-blade slice (run_tillage.py --scene wide-slice) on the reduced scene: periodic in y,
+# the blade spanning it, the draught beside the UEE wide, bonds across the y boundary.
+soil_deck_test(tillage.wide_slice check_tillage_wide_slice.py)
