@@ -5,7 +5,12 @@ bonds break): every frame's .pvtp names one .vtp piece per rank; the pieces hold
 intact bond, as many as f_bonds[2] at that step, each bond once; the normal force of every line
 is its closed form k_n A (d - d0) (created touching, d0 = 0.01 m) and its sigma ratio at least
 the axial F_n/(A sigma_c); forces finite, stress ratios in [0, 1); the .pvd lists every frame; the content, sorted by atom IDs, is the same on 1 and 2
-ranks; bad input stops with a message naming the argument."""
+ranks; bad input stops with a message naming the argument. Subtest periodic: the block in a box
+periodic in x one spacing longer than it (its x faces bonded across the boundary), on 1 rank and
+on 2 ranks split along x: each bond across the boundary is written once, from A to B's image
+nearest A (its line one spacing long, its normal force the closed form of that length), 24 of
+them at the start, and the same content on 1 and 2 ranks.
+Usage: check_bond_vtk.py [periodic]"""
 import math
 import os
 import sys
@@ -21,6 +26,8 @@ BOND_KN = 1e7                              # Pa/m, bonded_block_model.in
 BOND_AREA = math.pi * 0.005 ** 2           # m^2: R = 1.0 x 0.005 m
 SPACING = 0.01                             # m, centre distance at creation
 CREATED = 224                              # 4x4x6 grid: 72 + 72 + 80 neighbour bonds
+ACROSS = 24                                # periodic in x: one more bond per x row of 4 (4 x 6 rows)
+BOX_X = (-0.005, 0.035)                    # m, the periodic box's x range in the deck
 STRENGTH = 900.0                           # Pa, bond normal and shear strength in the deck
 ARRAYS = ("normal_force_N", "shear_force_N", "sigma_ratio", "tau_ratio", "strength_factor")
 
@@ -85,14 +92,14 @@ def read_frames(workdir, ranks):
     return frames, intact
 
 
-def check_frames(frames, intact, ranks):
-    decktest.require(len(frames[0]) == CREATED, "%d rank(s): step 0 has a line for each of the %d "
-                                                "created bonds" % (ranks, CREATED))
+def check_frames(frames, intact, ranks, created=CREATED):
+    decktest.require(len(frames[0]) == created, "%d rank(s): step 0 has a line for each of the %d "
+                                                "created bonds" % (ranks, created))
     mismatched = [(s, len(frames[s]), n) for s, n in sorted(intact.items()) if len(frames[s]) != n]
-    decktest.require(not mismatched and min(intact.values()) < CREATED,
+    decktest.require(not mismatched and min(intact.values()) < created,
                      "%d rank(s): lines per frame = intact bonds f_bonds[2] at %d frames, bonds "
                      "breaking between (%d to %d; mismatches %s)"
-                     % (ranks, len(intact), CREATED, min(intact.values()), mismatched[:3]))
+                     % (ranks, len(intact), created, min(intact.values()), mismatched[:3]))
     worst_force = 0.0
     for step, rows in frames.items():
         pairs = [(r[0], r[1]) for r in rows]
@@ -122,27 +129,47 @@ def check_frames(frames, intact, ranks):
 
 
 def same(rows1, rows2):
-    for r1, r2 in zip(rows1, rows2):
-        if r1[:2] != r2[:2]:
-            return False
-        numbers1 = r1[2] + r1[3] + [r1[4][n] for n in ARRAYS]
-        numbers2 = r2[2] + r2[3] + [r2[4][n] for n in ARRAYS]
-        if any(abs(x - y) > 1e-10 * max(abs(x), abs(y), 1e-12) for x, y in zip(numbers1, numbers2)):
-            return False
-    return len(rows1) == len(rows2)
+    """The same bonds with the same numbers within 1e-10 of the largest magnitude of each quantity
+    in the frame: a small stress ratio is a near-cancelled sum and carries the rounding of the order
+    in which the forces add up, which differs between rank counts."""
+    if len(rows1) != len(rows2) or any(r1[:2] != r2[:2] for r1, r2 in zip(rows1, rows2)):
+        return False
+    numbers1 = [r[2] + r[3] + [r[4][n] for n in ARRAYS] for r in rows1]
+    numbers2 = [r[2] + r[3] + [r[4][n] for n in ARRAYS] for r in rows2]
+    scales = [max(abs(n[k]) for n in numbers1 + numbers2) for k in range(len(numbers1[0]))] if rows1 else []
+    return all(abs(x - y) <= 1e-10 * scale for n1, n2 in zip(numbers1, numbers2)
+               for x, y, scale in zip(n1, n2, scales))
 
 
-def test():
+def run_both(periodic=False):
+    """{ranks: frames} of the block on 1 and 2 ranks (periodic: split along x), each checked."""
     results = {}
+    variables = {"frameEvery": FRAME_EVERY, "steps": STEPS}
     for ranks in (1, 2):
-        workdir = decktest.run("bond_vtk_block.in", {"frameEvery": FRAME_EVERY, "steps": STEPS}, ranks=ranks)
+        if periodic:
+            variables.update(periodic=1, processorGrid="%d 1 1" % ranks)
+        workdir = decktest.run("bond_vtk_block.in", variables, ranks=ranks)
         frames, intact = read_frames(workdir, ranks)
-        check_frames(frames, intact, ranks)
+        check_frames(frames, intact, ranks, CREATED + ACROSS if periodic else CREATED)
         results[ranks] = frames
         decktest.cleanup(workdir)
     differing = [s for s in results[1] if not same(results[1][s], results[2][s])]
     decktest.require(not differing, "the same bonds and values (sorted by atom IDs) on 1 and 2 ranks, "
                                     "all %d frames (differing: %s)" % (len(results[1]), differing[:3]))
+    return results
+
+
+def test_periodic():
+    for ranks, frames in run_both(periodic=True).items():
+        # The block spans x 0..0.03 m: a bond across the boundary ends beyond the box.
+        across = [r for r in frames[0] if not all(BOX_X[0] < p[0] < BOX_X[1] for p in (r[2], r[3]))]
+        decktest.require(len(across) == ACROSS and all(abs(math.dist(r[2], r[3]) - SPACING) < 1e-12 for r in across),
+                         "%d rank(s): the %d bonds across the x boundary written once each, to B's nearest image "
+                         "(lines %.6g m long, the spacing)" % (ranks, len(across), SPACING))
+
+
+def test():
+    run_both()
     for value in ("0", "2.5", "x"):
         workdir = decktest.run("bond_vtk_block.in", {"frameEvery": value, "steps": 10},
                                expect_error="N must be an integer >= 1")
@@ -151,4 +178,6 @@ def test():
 
 
 if __name__ == "__main__":
-    decktest.main(test)
+    if sys.argv[1:] not in ([], ["periodic"]):
+        sys.exit("usage: check_bond_vtk.py [periodic]")
+    decktest.main(test_periodic if sys.argv[1:] == ["periodic"] else test)
