@@ -11,7 +11,7 @@
 #include "fix_property_global.h"
 #include "math_const.h"
 #include "modify.h"
-#include "parallel_bond_kernel.h"
+#include "parallel_bond_critical_step.h"
 #include "soil_arguments.h"
 
 using namespace LAMMPS_NS;

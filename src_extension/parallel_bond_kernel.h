@@ -2,7 +2,10 @@
 //
 // Physics kernel of the Potyondy–Cundall (2004) parallel bond between two spherical soil particles,
 // in plain C++11 with no LIGGGHTS dependency, so that the LIGGGHTS cohesion model, the unit tests and
-// any other host share one implementation.
+// any other host share one implementation. Beside it, in the same namespace: the per-bond strength
+// factors (parallel_bond_strength_scatter.h), the critical time step of a bonded pair
+// (parallel_bond_critical_step.h) and the bond strengths from soil c and phi
+// (parallel_bond_soil_rules.h).
 //
 // Conventions (SI units throughout):
 // - A bonded pair is always passed in a fixed order: A = lower atom tag, B = higher. Every stored and
@@ -213,96 +216,6 @@ inline BondState createBond(const ParticleKinematics& a, const ParticleKinematic
 inline void breakBond(BondState& s) {
   s = BondState();
   s.status = BondStatus::Broken;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Per-bond strength scatter
-//
-// Each bond may carry a strength factor f that multiplies both its normal strength σ̄_c and the
-// cohesion part c̄ of its shear strength (the Mohr–Coulomb friction tan φ̄ is not scattered). One
-// factor for both, not two independent ones: the soil rules derive both strengths from the one
-// cohesion c, so a weaker bond is weaker in both and keeps its type pair's σ̄_c/c̄. The factor is a
-// pure function of the seed and the two atom IDs (smaller first), so every MPI rank draws the same
-// value for a bond, and a bond created again (dormant bonds) gets the same value.
-//   Normal(cov):  f = 1 + cov·z, z standard normal (Box–Muller), drawn again while f ≤ 0. The
-//                 truncation raises the mean to 1 + cov·φ(1/cov)/Φ(1/cov) (φ, Φ the standard
-//                 normal density and distribution): 1.00046 at cov 0.3, 1.0276 at cov 0.5.
-//   Weibull(m):   f = (−ln u)^(1/m) / Γ(1 + 1/m), u uniform in (0, 1): mean exactly 1,
-//                 cov = √(Γ(1 + 2/m)/Γ(1 + 1/m)² − 1), standard deviation of ln f = π/(m√6).
-
-enum class StrengthScatter { None, Normal, Weibull };
-
-struct StrengthScatterParameters {
-  StrengthScatter distribution;
-  double coefficientOfVariation;  // normal: 0 < cov ≤ 0.5 (–)
-  double weibullModulus;          // Weibull: m ≥ 1 (–)
-  long seed;                      // 1 ≤ seed ≤ 2147483647
-};
-
-// Message for the first invalid value (naming the setting), or nullptr when all are valid.
-inline const char* validateStrengthScatter(const StrengthScatterParameters& s) {
-  switch (s.distribution) {
-    case StrengthScatter::None: return nullptr;
-    case StrengthScatter::Normal:
-      if (!(s.coefficientOfVariation > 0.0 && s.coefficientOfVariation <= 0.5))
-        return "strength_scatter_cov must be in (0, 0.5]";
-      break;
-    case StrengthScatter::Weibull:
-      if (!(s.weibullModulus >= 1.0)) return "strength_weibull_modulus must be >= 1";
-      break;
-  }
-  if (!(s.seed >= 1 && s.seed <= 2147483647L))
-    return "strength_scatter_seed must be an integer in [1, 2147483647]";
-  return nullptr;
-}
-
-namespace detail {
-
-// SplitMix64's output function (Steele, Lea & Flood 2014): a bijective mix of 64 bits.
-inline std::uint64_t mixBits(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-// The k-th uniform number of a bond's stream, in (0, 1): 53 random bits, never 0 or 1 (logarithms).
-inline double bondUniform(std::uint64_t bondKey, std::uint64_t k) {
-  return (static_cast<double>(mixBits(bondKey + k) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-}
-
-}  // namespace detail
-
-// The bond's strength factor (–); 1 without scatter. idA, idB: the two atom IDs, in either order.
-inline double bondStrengthFactor(const StrengthScatterParameters& s, long idA, long idB) {
-  if (s.distribution == StrengthScatter::None) return 1.0;
-  const std::uint64_t lower = static_cast<std::uint64_t>(std::min(idA, idB));
-  const std::uint64_t upper = static_cast<std::uint64_t>(std::max(idA, idB));
-  const std::uint64_t key =
-      detail::mixBits(detail::mixBits(detail::mixBits(static_cast<std::uint64_t>(s.seed)) ^ lower) ^ upper);
-  if (s.distribution == StrengthScatter::Weibull) {
-    const double m = s.weibullModulus;
-    return std::pow(-std::log(detail::bondUniform(key, 0)), 1.0 / m) / std::tgamma(1.0 + 1.0 / m);
-  }
-  for (std::uint64_t k = 0;; k += 2) {
-    const double radius = std::sqrt(-2.0 * std::log(detail::bondUniform(key, k)));
-    const double z = radius * std::cos(2.0 * kPi * detail::bondUniform(key, k + 1));
-    const double factor = 1.0 + s.coefficientOfVariation * z;
-    if (factor > 0.0) return factor;
-  }
-}
-
-// A factor that all but 0.135 % of the bonds stay below (the normal's mean + 3 cov; the same
-// exceedance for Weibull: exp(−(f·Γ(1 + 1/m))^m) = 0.00135): a host widens the neighbour reach of
-// bonded pairs for bonds this strong (see maxIntactStretch).
-inline double highStrengthFactor(const StrengthScatterParameters& s) {
-  switch (s.distribution) {
-    case StrengthScatter::Normal: return 1.0 + 3.0 * s.coefficientOfVariation;
-    case StrengthScatter::Weibull:
-      return std::pow(-std::log(0.00135), 1.0 / s.weibullModulus) / std::tgamma(1.0 + 1.0 / s.weibullModulus);
-    case StrengthScatter::None: break;
-  }
-  return 1.0;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -551,96 +464,6 @@ inline BondLoads advanceBond(BondState& state, const BondParameters& params, con
     loads.maxShearStress = r.shear + r.twist;
   }
   return loads;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Critical time step
-
-struct BondedPairInertia {
-  double massA, massB;                        // (kg)
-  double momentOfInertiaA, momentOfInertiaB;  // (kg·m²)
-  double radiusA, radiusB;                    // (m); also the lever arms of the shear springs
-};
-
-// Each value is 1/ω (s) of one vibration mode of the isolated bonded pair, i.e. PFC's √(m/k) with
-// the pair's exact effective mass. Each mode is one spring k acting along a direction g of the
-// pair's degrees of freedom, whose only frequency is ω² = k·gᵀM⁻¹g:
-//   normal:  ω² = (k_n,contact + k̄_n·Ā)·(1/m_A + 1/m_B)          (reduced mass m_A·m_B/(m_A+m_B))
-//   shear:   ω² = (k_s,contact + k̄_s·Ā)·(1/m_A + 1/m_B + r_A²/I_A + r_B²/I_B)
-//            (the shear spring also spins both balls through its lever arm r)
-//   bending: ω² = k̄_n·Ī·(1/I_A + 1/I_B)
-//   twist:   ω² = k̄_s·J̄·(1/I_A + 1/I_B)
-// Shear and bending move the same degrees of freedom (translation in, rotation about, one tangent
-// axis), so their joint frequency is bounded by √(ω_s² + ω_b²); `critical` is the smallest of the
-// normal, twist and this joint value. The reduced mass is below the smaller mass (half of it for
-// equal balls: as if the ball were held by such springs on two sides). Central differences are
-// stable up to 2/ω for one mode, so `critical` keeps a factor 2 of margin for balls with more
-// bonds and contacts; the host still applies its own safety factor (PFC: about 0.8).
-struct BondTimeSteps {
-  double normal, shear, bending, twist;
-  double critical;
-};
-
-inline BondTimeSteps bondCriticalTimeSteps(const BondedPairInertia& pair, double contactNormalStiffness,
-                                           double contactShearStiffness, const BondParameters& params) {
-  const BondGeometry g = makeBondGeometry(params.bondRadiusMultiplier, pair.radiusA, pair.radiusB);
-  const double inverseMass = 1.0 / pair.massA + 1.0 / pair.massB;
-  const double inverseInertia = 1.0 / pair.momentOfInertiaA + 1.0 / pair.momentOfInertiaB;
-  const double rollingInverseMass =
-      pair.radiusA * pair.radiusA / pair.momentOfInertiaA + pair.radiusB * pair.radiusB / pair.momentOfInertiaB;
-  const double normalSq = (contactNormalStiffness + params.bondNormalStiffness * g.bondArea) * inverseMass;
-  const double shearSq =
-      (contactShearStiffness + params.bondShearStiffness * g.bondArea) * (inverseMass + rollingInverseMass);
-  const double bendingSq = params.bondNormalStiffness * g.bondMomentOfInertia * inverseInertia;
-  const double twistSq = params.bondShearStiffness * g.bondPolarMoment * inverseInertia;
-  const double fastestSq = std::max(std::max(normalSq, twistSq), shearSq + bendingSq);
-  BondTimeSteps t = {1.0 / std::sqrt(normalSq), 1.0 / std::sqrt(shearSq), 1.0 / std::sqrt(bendingSq),
-                     1.0 / std::sqrt(twistSq), 1.0 / std::sqrt(fastestSq)};
-  return t;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Bond strengths from soil properties (`cohesion parallel_bond/soil`)
-//
-// The Mohr–Coulomb envelope τ = c + σ·tan φ of the soil gives two intrinsic stresses: its tensile
-// apex c·cot φ and its shear strength at zero normal stress c. The rule says how they become bond
-// strengths:
-//   TensionCutoff (default): σ̄_c = c·cot φ (or soilTensileStrength), c̄ = c, tan φ̄ = 0
-//   Cohesion:                σ̄_c = c̄ = c, tan φ̄ = 0
-//   MohrCoulomb:             σ̄_c = c·cot φ (or soilTensileStrength), c̄ = c, tan φ̄ = tan φ
-
-enum class SoilStrengthRule { TensionCutoff, Cohesion, MohrCoulomb };
-
-struct SoilProperties {
-  double soilCohesion;          // c (Pa), > 0
-  double soilFrictionAngle;     // φ (degrees), 0 < φ < 90
-  bool hasSoilTensileStrength;  // the user gave soilTensileStrength
-  double soilTensileStrength;   // (Pa), > 0; replaces c·cot φ when given
-};
-
-// Message for the first invalid property, or nullptr when all are valid.
-inline const char* validateSoilProperties(SoilStrengthRule rule, const SoilProperties& soil) {
-  if (!(soil.soilCohesion > 0.0)) return "soilCohesion must be > 0 (Pa)";
-  if (!(soil.soilFrictionAngle > 0.0 && soil.soilFrictionAngle < 90.0))
-    return "soilFrictionAngle must be in (0, 90) degrees";
-  if (soil.hasSoilTensileStrength) {
-    if (!(soil.soilTensileStrength > 0.0)) return "soilTensileStrength must be > 0 (Pa)";
-    // One source of truth: a value the rule would silently ignore is an input error.
-    if (rule == SoilStrengthRule::Cohesion)
-      return "soilTensileStrength is not used by the cohesion rule (tension_cutoff off: bond strengths = soilCohesion)";
-  }
-  return nullptr;
-}
-
-// Bond strengths for valid soil properties (see validateSoilProperties).
-inline BondStrengths soilBondStrengths(SoilStrengthRule rule, const SoilProperties& soil) {
-  const double c = soil.soilCohesion;
-  const double tanPhi = std::tan(soil.soilFrictionAngle * (kPi / 180.0));
-  const double tensileApex = soil.hasSoilTensileStrength ? soil.soilTensileStrength : c / tanPhi;
-  BondStrengths s = {tensileApex, c, 0.0};
-  if (rule == SoilStrengthRule::Cohesion) s.bondNormalStrength = c;
-  if (rule == SoilStrengthRule::MohrCoulomb) s.bondShearFriction = tanPhi;
-  return s;
 }
 
 }  // namespace soilbond

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "parallel_bond_batch.h"
+#include "parallel_bond_strength_scatter.h"
 
 namespace {
 

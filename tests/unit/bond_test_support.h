@@ -7,7 +7,10 @@
 
 #include <cmath>
 
+#include "parallel_bond_critical_step.h"
 #include "parallel_bond_kernel.h"
+#include "parallel_bond_soil_rules.h"
+#include "parallel_bond_strength_scatter.h"
 
 namespace bondtest {
 
