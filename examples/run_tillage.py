@@ -5,13 +5,15 @@ beside the Universal Earthmoving Equation's, for the coarse or the fine soil.
 
     python3 examples/run_tillage.py --soil coarse [--ranks 2] [--var NAME VALUE ...]
         [--launcher PATH] [--blade PATH] [--uee PATH] [--output-dir DIR]
-        [--cache-dir DIR] [--reduced] [--bin-ranks N]
+        [--cache-dir DIR] [--reduced] [--bin-ranks N] [--resume]
 
 The deck's inputs, their units and defaults are read from the decks themselves
 (examples/<soil>_soil/soil.in and examples/common/*_inputs.in, soil_properties.in,
 tillage.in); see examples/README.md. Settled, bonded bins are cached by the
 inputs they depend on, the build and the number of ranks, and reused when only
-blade, cut or output inputs change (examples/README.md, "Bin cache").
+blade, cut or output inputs change (examples/README.md, "Bin cache"). The cut
+writes restart files as it goes; --resume continues a cut that was killed, with
+the same arguments, from the newest of them (examples/cut_resume.py).
 
 Importable: run_case() runs one case and returns its results (steady_draught()
 just the mean draught); the calibration calls these. Failures raise
@@ -30,6 +32,7 @@ import sys
 import tempfile
 import time
 
+import cut_resume
 import soil_tools
 from soil_tools import SoilError
 
@@ -44,7 +47,7 @@ SOIL_INPUT_FILES = ("preset.in", "soil_properties.in")
 BIN_INPUT_FILES = ("bin_inputs.in",)
 BLADE_INPUT_FILES = ("blade_inputs.in", "tillage.in")
 # Set by this driver, not by --var.
-DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade", "soilUee")
+DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade", "soilUee", "resumeStep")
 # Deck files a cached bin was built by: editing one invalidates the cache.
 BIN_DECK_FILES = ("preset.in", "soil_properties.in", "strength_rule.in", "bin_inputs.in", "bin.in",
                   "settle.in", "soil_model.in", "time_step.in", "bonding.in", "tillage.in")
@@ -158,8 +161,9 @@ def format_duration(seconds):
 class ProgressReport:
     """Turns the deck's settling and progress lines into the driver's progress lines."""
 
-    def __init__(self, report):
+    def __init__(self, report, on_progress=None):
         self.report = report
+        self.on_progress = on_progress  # called at each progress line of the cut
         self.started = time.time()
         self.cut_started = None
         self.last_settling_report = 0.0
@@ -173,6 +177,8 @@ class ProgressReport:
                         % (float(settling.group(1)), float(settling.group(2)), settling.group(3),
                            format_duration(time.time() - self.started)))
         elif progress:
+            if self.on_progress:
+                self.on_progress()
             now = time.time()
             if self.cut_started is None:
                 self.cut_started = now
@@ -186,13 +192,13 @@ class ProgressReport:
             self.report("  " + line)
 
 
-def run_deck(soil, stage, variables, workdir, bin_dir, ranks, launcher, log_path, report):
+def run_deck(soil, stage, variables, workdir, bin_dir, ranks, launcher, log_path, report, on_progress=None):
     """Runs one stage of the deck in workdir; returns its screen output lines."""
     deck_variables = dict([("examplesDir", EXAMPLES_DIR), ("stage", stage), ("binDir", bin_dir)],
                           **variables)
     command = soil_tools.liggghts_command(launcher, soil_file(soil), ranks, deck_variables,
                                           line_buffered=True)
-    code, lines = soil_tools.run(command, workdir, log_path, ProgressReport(report))
+    code, lines = soil_tools.run(command, workdir, log_path, ProgressReport(report, on_progress))
     return soil_tools.check_run(code, lines, "in stage %s" % stage, log_path)
 
 
@@ -374,22 +380,29 @@ def case_inputs(soil, variables, ranks, reduced):
     return given, check_variables(soil, given)
 
 
-def fresh_output_dir(output_dir, soil, reduced):
-    """The case's output folder, without the result or VTK frames of an earlier case."""
-    output_dir = os.path.abspath(output_dir or os.path.join(
+def case_output_dir(output_dir, soil, reduced):
+    return os.path.abspath(output_dir or os.path.join(
         EXAMPLES_DIR, "output", "%s_soil%s" % (soil, "_reduced" if reduced else "")))
+
+
+def fresh_output_dir(output_dir):
+    """The case's output folder, without the result, VTK frames or restart files of an
+    earlier case."""
     os.makedirs(output_dir, exist_ok=True)
     shutil.rmtree(os.path.join(output_dir, "vtk"), ignore_errors=True)
-    if os.path.exists(os.path.join(output_dir, "result.json")):
-        os.remove(os.path.join(output_dir, "result.json"))
+    for name in ("result.json", cut_resume.STATE_FILE):
+        if os.path.exists(os.path.join(output_dir, name)):
+            os.remove(os.path.join(output_dir, name))
+    cut_resume.remove_restarts(output_dir)
     return output_dir
 
 
-def cut_summary(lines, log_path):
-    """The numbers of the cut's summary lines (steady draught, bin, particles)."""
+def cut_summary(lines, log_path, steady=None):
+    """The numbers of the cut's summary lines (steady draught, bin, particles); steady:
+    those of the steady draught line, for a resumed cut computed by the driver."""
     def numbers(pattern, what):
         return [float(v) for v in soil_tools.last_match(lines, pattern, "'%s'" % what, log_path).groups()]
-    mean, std, vertical, samples, interval, window_start, window_end = numbers(STEADY_LINE, "steady draught:")
+    mean, std, vertical, samples, interval, window_start, window_end = steady or numbers(STEADY_LINE, "steady draught:")
     if not math.isfinite(mean):
         raise SoilError("the steady draught is not finite (%s); log: %s" % (mean, log_path), soil_tools.RUN_FAILURE)
     particles, particle_density, core_density, bin_density = numbers(BIN_LINE, "bin:")
@@ -404,13 +417,14 @@ def cut_summary(lines, log_path):
 
 
 def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
-             output_dir=None, cache_dir=None, reduced=False, report=print, bin_ranks=None):
+             output_dir=None, cache_dir=None, reduced=False, report=print, bin_ranks=None, resume=False):
     """Runs one tillage case and returns a dict of results: the steady draught
     (draught_mean_N, draught_std_N, its window and sample count), vertical
     mean, bulk density, particle counts, UEE draughts, wall times, file paths.
     Raises soil_tools.SoilError on failure (exit_code 2: bad input or a missing
     tool; 1: a run failed). bin_ranks: the ranks that settle and bond the bin (default
-    `ranks`), so that cuts on different numbers of ranks can start from one bin."""
+    `ranks`), so that cuts on different numbers of ranks can start from one bin.
+    resume: continue the interrupted cut in output_dir (cut_resume.py)."""
     given, classes = case_inputs(soil, variables, ranks, reduced)
     bin_ranks = ranks if bin_ranks is None else bin_ranks
     if int(bin_ranks) < 1:
@@ -419,7 +433,12 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
     blade = soil_tools.find_tool("blade", blade)
     uee = soil_tools.find_tool("uee", uee)
     soil_tools.mpirun(ranks)  # mpirun is there
-    output_dir = fresh_output_dir(output_dir, soil, reduced)
+    output_dir = case_output_dir(output_dir, soil, reduced)
+    identity = {"soil": soil, "reduced": reduced, "variables": given, "ranks": int(ranks),
+                "bin_ranks": int(bin_ranks), "build": soil_tools.build_digest(launcher)}
+    resume_step = cut_resume.prepare_resume(output_dir, identity) if resume else 0
+    if not resume:
+        fresh_output_dir(output_dir)
     cache_dir = os.path.abspath(cache_dir or os.environ.get("SOIL_BIN_CACHE") or
                                 os.path.join(EXAMPLES_DIR, "output", "bins"))
     deck_variables = dict(given, soilBlade=blade, soilUee=uee)
@@ -429,16 +448,26 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
                          os.path.join(output_dir, "bin.log"), report)
     bin_seconds = time.time() - started
     cut_variables = {name: value for name, value in deck_variables.items() if name not in classes["bin"]}
+    cut_variables["resumeStep"] = str(resume_step)
+    if not resume:
+        cut_resume.record_cut(output_dir, identity)
     cut_started = time.time()
     cut_log = os.path.join(output_dir, "cut.log")
-    lines = run_deck(soil, "cut", cut_variables, output_dir, bin_dir, ranks, launcher, cut_log, report)
+    lines = run_deck(soil, "cut", cut_variables, output_dir, bin_dir, ranks, launcher, cut_log, report,
+                     lambda: cut_resume.prune_restarts(output_dir))
     cut_seconds = time.time() - cut_started
 
     with open(os.path.join(bin_dir, "bin.log")) as handle:
         bin_lines = handle.read().splitlines()
     solutions = uee_solutions(uee, classes, given)
-    result = dict(cut_summary(lines, cut_log), **{
-        "soil": soil, "reduced": reduced, "variables": given, "ranks": ranks,
+    steady = None
+    if resume:  # the deck's statistics cover the resumed part only
+        cut_resume.join_resumed_rows(output_dir)
+        steady = cut_resume.steady_statistics(lines, cut_log, os.path.join(output_dir, "tillage.csv")) + tuple(
+            float(effective_value(classes, given, name))
+            for name in ("outputInterval", "steadyStartDistance", "cutLength"))
+    result = dict(cut_summary(lines, cut_log, steady), **{
+        "soil": soil, "reduced": reduced, "variables": given, "ranks": ranks, "resumed_from_step": resume_step,
         "uee_draught_N": uee_column(solutions, "F_N"), "bin_dir": bin_dir,
         "bin_wall_s": bin_seconds, "cut_wall_s": cut_seconds,
         "bin_loops": soil_tools.loop_statistics(bin_lines), "cut_loops": soil_tools.loop_statistics(lines),
@@ -452,6 +481,7 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
         write_broken_bond_vtk(result["broken_bonds_csv"], os.path.join(output_dir, "vtk", "broken_bonds.vtk"))
     with open(os.path.join(output_dir, "result.json"), "w") as handle:
         json.dump(result, handle, indent=1)
+    cut_resume.remove_restarts(output_dir)  # only an interrupted cut needs them
     return result
 
 
@@ -528,9 +558,12 @@ def main(argv=None):
     parser.add_argument("--cache-dir", help="settled bins (default $SOIL_BIN_CACHE or examples/output/bins)")
     parser.add_argument("--reduced", action="store_true", help="the small test scene")
     parser.add_argument("--bin-ranks", type=int, help="MPI ranks of the bin stage (default --ranks)")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue the killed cut in the output folder from its newest restart file "
+                             "(the same arguments as the cut's)")
     args = parser.parse_args(argv)
     result = run_case(args.soil, dict(args.var), args.ranks, args.launcher, args.blade, args.uee,
-                      args.output_dir, args.cache_dir, args.reduced, bin_ranks=args.bin_ranks)
+                      args.output_dir, args.cache_dir, args.reduced, bin_ranks=args.bin_ranks, resume=args.resume)
     print(summary(result))
     return 0
 

@@ -122,7 +122,8 @@ def run(command, workdir, log_path=None, on_line=None, env=None, timeout=None):
     on_line and to log_path (which starts with the command) as it arrives; a run
     longer than timeout (s) is stopped and is a SoilError."""
     stopped = threading.Event()
-    log = open(log_path, "w") if log_path else None
+    # Line by line: the log of a killed run keeps what it printed (run_tillage.py --resume reads it).
+    log = open(log_path, "w", buffering=1) if log_path else None
     try:
         if log:
             log.write("# " + " ".join(command) + "\n")

@@ -28,7 +28,7 @@ const char *const kUsage =
 
 FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
   : Fix(lmp, narg, arg), activationDistance(-1.0), frozenBit(0), meshFix(NULL),
-    frozeOnce(false), frozenAtStart(0)
+    frozeOnce(false), centresGathered(false), frozenAtStart(0)
 {
   char message[512];
   const char *frozenName = NULL;
@@ -77,6 +77,7 @@ FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
   frozenBit = group->bitmask[frozenGroup];
 
   findMesh();
+  restart_global = 1;
   force_reneighbor = 1;
   next_reneighbor = -1;
   vector_flag = 1;
@@ -164,12 +165,19 @@ void FixActiveZoneMesh::gatherFrozenCentres()
   MPI_Allgatherv(local.empty() ? NULL : &local[0], count, MPI_DOUBLE,
                  frozenCentres.empty() ? NULL : &frozenCentres[0], &counts[0], &offsets[0],
                  MPI_DOUBLE, world);
-  frozenAtStart = frozenCentres.size() / 3;
+  centresGathered = true;
 }
 
 void FixActiveZoneMesh::setup_pre_exchange()
 {
-  if (frozeOnce) return;
+  if (centresGathered) return;
+  // Continued from a restart file: the zone is in the group masks already.
+  if (!frozeOnce) freezeBeyondReach();
+  gatherFrozenCentres();
+}
+
+void FixActiveZoneMesh::freezeBeyondReach()
+{
   frozeOnce = true;
   double lo[3], hi[3];
   toolBounds(lo, hi);
@@ -187,7 +195,11 @@ void FixActiveZoneMesh::setup_pre_exchange()
     if (omega)
       for (int d = 0; d < 3; d++) omega[i][d] = 0.0;
   }
-  gatherFrozenCentres();
+  bigint local = 0, total = 0;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & frozenBit) local++;
+  MPI_Allreduce(&local, &total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  frozenAtStart = total;
   if (comm->me == 0) {
     char message[256];
     snprintf(message, sizeof(message),
@@ -196,6 +208,23 @@ void FixActiveZoneMesh::setup_pre_exchange()
     if (screen) fputs(message, screen);
     if (logfile) fputs(message, logfile);
   }
+}
+
+// The zone's state: whether it was set, and how many it froze then (f_ID[2] counts on).
+void FixActiveZoneMesh::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  const double state[2] = {frozeOnce ? 1.0 : 0.0, static_cast<double>(frozenAtStart)};
+  const int size = sizeof(state);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(state, sizeof(double), 2, fp);
+}
+
+void FixActiveZoneMesh::restart(char *buffer)
+{
+  const double *state = reinterpret_cast<const double *>(buffer);
+  frozeOnce = state[0] != 0.0;
+  frozenAtStart = static_cast<size_t>(state[1]);
 }
 
 void FixActiveZoneMesh::post_integrate()

@@ -30,6 +30,8 @@ class FixActiveZoneMesh : public Fix {
   void setup_pre_exchange();
   void post_integrate();
   double compute_vector(int);
+  void write_restart(FILE *);
+  void restart(char *);
   // Mask bit of the frozen particles (frozen_group).
   int frozenGroupBit() const { return frozenBit; }
 
@@ -38,15 +40,17 @@ class FixActiveZoneMesh : public Fix {
   void toolBounds(double *lo, double *hi) const;
   bool withinReach(const double *lo, const double *hi, const double *x, double distance) const;
   void gatherFrozenCentres();
+  void freezeBeyondReach();
 
   std::string meshId;
   double activationDistance;  // L (m), from the particle centre to the tool's box
   int frozenBit;              // mask bit of frozen_group
   class FixMeshSurface *meshFix;
   bool frozeOnce;             // the zone is set once, in the first run; later runs only activate
+  bool centresGathered;       // frozenCentres holds this run's frozen particles
   // x, y, z of every frozen particle of all ranks, the same list on each.
   std::vector<double> frozenCentres;
-  size_t frozenAtStart;
+  size_t frozenAtStart;       // frozen when the zone was set (kept in restart files)
 };
 
 }

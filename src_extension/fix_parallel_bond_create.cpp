@@ -413,8 +413,12 @@ void FixParallelBondCreate::unpack_restart(int nlocal, int nth)
   store.unpack(nlocal, values + m + 1);
 }
 
+// LIGGGHTS sizes every atom's restart data before it packs them (and writes the sizes into the
+// file): broken bonds' records are dropped first, so both see the same records. A restart file
+// written in a run (the restart command) meets bonds broken since the last neighbour build.
 int FixParallelBondCreate::size_restart(int i)
 {
+  store.storeListInRecords();
   return store.packedSize(i) + 1;
 }
 
@@ -422,6 +426,7 @@ int FixParallelBondCreate::size_restart(int i)
 // any atom's records.
 int FixParallelBondCreate::maxsize_restart()
 {
+  store.storeListInRecords();
   int local = store.largestPackedSize() + 1, global = 0;
   MPI_Allreduce(&local, &global, 1, MPI_INT, MPI_MAX, world);
   return global;

@@ -51,7 +51,8 @@ std::string baseName(const std::string &path)
 }  // namespace
 
 FixParallelBondVtk::FixParallelBondVtk(LAMMPS *lmp, int narg, char **arg)
-  : Fix(lmp, narg, arg), pair(NULL), bondFix(NULL)
+  : Fix(lmp, narg, arg), pair(NULL), bondFix(NULL), restartStep(0), restartTime(0.0),
+    clockOffset(0.0), clockPending(false)
 {
   if (narg != 5) {
     char message[256];
@@ -68,6 +69,8 @@ FixParallelBondVtk::FixParallelBondVtk(LAMMPS *lmp, int narg, char **arg)
   }
   nevery = static_cast<int>(interval);
   prefix = arg[4];
+  // The frames so far go into restart files, so that a continued run's .pvd lists them too.
+  restart_global = 1;
 }
 
 int FixParallelBondVtk::setmask()
@@ -89,6 +92,11 @@ void FixParallelBondVtk::init()
 
 void FixParallelBondVtk::setup(int)
 {
+  if (clockPending) {  // the first run after read_restart: its clock against the recorded one
+    clockOffset = restartTime - (update->atime + (restartStep - update->atimestep) * update->dt);
+    clockPending = false;
+  }
+
   // The bonds at the start of a run, unless the previous run ended on this frame.
   if (update->ntimestep % nevery == 0 &&
       (writtenSteps.empty() || writtenSteps.back() != static_cast<int>(update->ntimestep)))
@@ -101,8 +109,47 @@ void FixParallelBondVtk::end_of_step()
   collectBonds(lines);
   writePiece(lines);
   writtenSteps.push_back(static_cast<int>(update->ntimestep));
-  writtenTimes.push_back(update->get_cur_time());
+  writtenTimes.push_back(simulatedTime());
   if (comm->me == 0) writeCollection();
+}
+
+// Restart record: the step and simulated time (s) of the write, the frame count, then each
+// frame's step and time. LIGGGHTS starts the clock of a run continued from a restart file at
+// zero; the frames' times go on from the recorded one.
+void FixParallelBondVtk::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  std::vector<double> record;
+  record.push_back(static_cast<double>(update->ntimestep));
+  record.push_back(simulatedTime());
+  record.push_back(static_cast<double>(writtenSteps.size()));
+  for (size_t k = 0; k < writtenSteps.size(); k++) {
+    record.push_back(writtenSteps[k]);
+    record.push_back(writtenTimes[k]);
+  }
+  const int size = static_cast<int>(record.size() * sizeof(double));
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(&record[0], sizeof(double), record.size(), fp);
+}
+
+void FixParallelBondVtk::restart(char *buffer)
+{
+  const double *record = reinterpret_cast<const double *>(buffer);
+  restartStep = static_cast<bigint>(record[0]);
+  restartTime = record[1];
+  clockPending = true;
+  const size_t count = static_cast<size_t>(record[2]);
+  writtenSteps.clear();
+  writtenTimes.clear();
+  for (size_t k = 0; k < count; k++) {
+    writtenSteps.push_back(static_cast<int>(record[3 + 2 * k]));
+    writtenTimes.push_back(record[4 + 2 * k]);
+  }
+}
+
+double FixParallelBondVtk::simulatedTime() const
+{
+  return update->get_cur_time() + clockOffset;
 }
 
 // The bonds the step's force computation advanced. A bond between two ranks is listed on both:

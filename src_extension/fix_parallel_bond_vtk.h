@@ -25,6 +25,8 @@ class FixParallelBondVtk : public Fix {
   void init();
   void setup(int);
   void end_of_step();
+  void write_restart(FILE *);
+  void restart(char *);
 
  private:
   // One intact bond: the end points (A the lower atom ID) and what is written per line.
@@ -47,6 +49,11 @@ class FixParallelBondVtk : public Fix {
   class FixParallelBondCreate *bondFix;
   std::vector<double> writtenTimes; // (s) of the frames so far, with their steps below
   std::vector<int> writtenSteps;
+  double simulatedTime() const;     // (s), continued across a restart file
+  bigint restartStep;               // step and time (s) the restart file read was written at
+  double restartTime;
+  double clockOffset;               // (s) added to LIGGGHTS' clock after read_restart
+  bool clockPending;                // the offset is set at the first setup after read_restart
 };
 
 }

@@ -9,3 +9,6 @@ soil_deck_test(tillage.reduced_scene check_tillage_reduced.py)
 soil_deck_test(tillage.soil_response_geometry check_soil_response.py)
 # The decks' resolution presets (-var preset) on the bin stage of a small bin.
 soil_deck_test(tillage.presets check_presets.py)
+# A reduced cut killed half way (SIGKILL to the whole job) and continued with
+# run_tillage.py --resume, against the same cut uninterrupted; the refusals.
+soil_deck_test(tillage.resume check_tillage_resume.py)
