@@ -12,3 +12,6 @@ soil_deck_test(tillage.presets check_presets.py)
 # The wide-blade slice (run_tillage.py --scene wide-slice) on the reduced scene: periodic in y,
 # the blade spanning it, the draught beside the UEE wide, bonds across the y boundary.
 soil_deck_test(tillage.wide_slice check_tillage_wide_slice.py)
+# A reduced cut killed half way (SIGKILL to the whole job) and continued with
+# run_tillage.py --resume, against the same cut uninterrupted; the refusals.
+soil_deck_test(tillage.resume check_tillage_resume.py)
