@@ -1,23 +1,29 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """The active zone (fix active_zone/mesh, examples/common/active_zone.in) on
 the reduced tillage scene (examples/run_tillage.py --reduced, coarse soil, a
-fresh bin cache), cut with the zone on 2 ranks, off on 2 ranks and on 1 and 4 ranks
-(the cuts on 1 and 4 ranks start from the bin built on 2, --bin-ranks 2):
+fresh bin cache), cut with the travelling window (the default) on 2 ranks, the
+wake-only zone (activeZoneRefreeze 0) on 2, 1 and 4 ranks (the cuts on 1 and 4
+ranks start from the bin built on 2, --bin-ranks 2), and without a zone on 2:
   - L printed at the start of the cut is activeZoneSafetyFactor x
-    D (cot alpha + cot beta*), with beta* from soil-uee --csv;
-  - frozen particles never move: their largest displacement since the start
-    of the cut is exactly 0 in every row of active_zone.csv; particles are
-    activated once and for good (frozen + activated constant, frozen never
-    rising), some are frozen at the start and some still at the end;
-  - 1, 2 and 4 ranks freeze and activate the same particles at the same steps
-    (active_zone.csv identical; with 4 ranks some own no blade triangle);
-  - the steady draught with the zone is within DRAUGHT_BOUND of the draught
-    without it;
+    D (cot alpha + cot beta*), with beta* from soil-uee --csv; the window's
+    thresholds and its draught bound are printed;
+  - frozen particles never move: their largest displacement since they froze
+    is exactly 0 in every row of active_zone.csv, also for soil frozen again;
+    frozen - refrozen + activated is the number frozen at the start in every
+    row, the frozen share is frozen / particles; wake only: nothing freezes
+    again, frozen never rises, some are frozen at the start and some still at
+    the end;
+  - wake only, 1, 2 and 4 ranks freeze and activate the same particles at the
+    same steps (active_zone.csv identical; with 4 ranks some own no blade triangle);
+  - the steady draught with either zone is within DRAUGHT_BOUND of the draught
+    without one, and with the window within DRAUGHT_BOUND plus the window's
+    printed bound;
   - without the zone (activeZone 0) nothing is frozen and no log is written.
 Bad input fails with a message naming the keyword or variable and its range:
-the fix's distance, mesh, frozen_group and unknown keywords (a small deck
-through the launcher), activeZone and activeZoneSafetyFactor (the driver).
-Tools from the environment: SOIL_LAUNCHER, SOIL_BLADE, SOIL_UEE."""
+the fix's distance, mesh, frozen_group, rest keywords and unknown keywords (a
+small deck through the launcher), activeZone, activeZoneSafetyFactor and the
+window's variables (the driver). Tools from the environment: SOIL_LAUNCHER,
+SOIL_BLADE, SOIL_UEE."""
 import csv
 import math
 import os
@@ -34,13 +40,36 @@ from check_tillage_reduced import RANKS, driver, run_case
 # mean (examples/README.md, "Active zone"); the difference of two such draughts
 # has a std of sqrt(2) x 1.75% = 2.5%: three of those.
 DRAUGHT_BOUND = 0.075
-DEPTH, RAKE = 0.1, 45.0  # the reduced scene's D and the deck's alpha
+DEPTH, RAKE = 0.1, 45.0
+REST = "rest_speed 0.01 rest_acceleration 0.5 rest_time 0.01 wake_speed 0.1 wake_distance 0.03 every 10"
+# (a rest keyword's setting in REST, its replacement, the error expected)
+BAD_REST = (
+    ("rest_speed 0.01", "rest_speed 0", "rest_speed = 0 is outside its valid range (a speed V > 0 in m/s)"),
+    ("rest_acceleration 0.5", "rest_acceleration -1",
+     "rest_acceleration = -1 is outside its valid range (an acceleration A > 0 in m/s^2)"),
+    ("rest_time 0.01", "rest_time 0", "rest_time = 0 is outside its valid range (a time T > 0 in s)"),
+    ("wake_speed 0.1", "wake_speed 0.005", "wake_speed = 0.005 m/s is outside its valid range (> rest_speed = 0.01 m/s)"),
+    ("wake_distance 0.03", "wake_distance 0",
+     "wake_distance = 0 is outside its valid range (a length > 0 in m, from moving soil)"),
+    ("every 10", "every 0", "every = 0 is outside its valid range (an integer number of steps >= 1"),
+    ("every 10", "every 2.5", "every = 2.5 is outside its valid range"),
+    (" wake_distance 0.03", "", "missing keyword 'wake_distance' (rest_speed, rest_acceleration, rest_time, "
+     "wake_speed, wake_distance and every go together"),
+)  # the reduced scene's D and the deck's alpha
+BOUND_LINE = re.compile(r"active zone: refreeze draught bound M A \+ rho W H v V = .* = (\S+) N")
 L_LINE = re.compile(r"active zone: L = (\S+) x D \(cot alpha \+ cot beta\*\) = \S+ x (\S+) m = (\S+) m")
 
 
 def cut_screen(output_dir):
     with open(os.path.join(output_dir, "cut.log")) as handle:
         return handle.read()
+
+
+def particles(screen):
+    """The particle count of the cut's summary line."""
+    match = re.search(r"particles: (\d+) at the start of the cut", screen)
+    decktest.require(match is not None, "the cut prints its particle count")
+    return int(match.group(1))
 
 
 def read_log(output_dir):
@@ -68,17 +97,24 @@ def check_reach(screen):
                      "L = %g m = safety factor %g x reach" % (distance, factor))
 
 
-def check_frozen_stay(log, label):
-    start_frozen = log[0]["frozen"] + log[0]["activated"]
-    decktest.require(0 < log[-1]["frozen"] < start_frozen,
-                     "%s: %d particles frozen at the start, %d still frozen at the end"
-                     % (label, start_frozen, log[-1]["frozen"]))
-    decktest.require(all(row["frozen"] + row["activated"] == start_frozen for row in log) and
-                     all(b["frozen"] <= a["frozen"] for a, b in zip(log, log[1:])),
-                     "%s: activated once and for good (frozen + activated = %d in all %d rows, frozen never rises)"
-                     % (label, start_frozen, len(log)))
+def check_frozen_stay(log, label, natoms):
+    start = log[0]["frozen"] + log[0]["activated"] - log[0]["refrozen"]
+    decktest.require(all(row["frozen"] - row["refrozen"] + row["activated"] == start for row in log),
+                     "%s: frozen - refrozen + activated = %d (frozen at the start) in all %d rows"
+                     % (label, start, len(log)))
+    decktest.require(all(abs(row["frozen_share"] - row["frozen"] / natoms) <= 1e-12 for row in log),
+                     "%s: frozen share = frozen / %d particles in every row" % (label, natoms))
     moved = max(row["frozen_max_displacement_m"] for row in log)
-    decktest.require(moved == 0.0, "%s: frozen particles never moved (largest displacement %g m)" % (label, moved))
+    decktest.require(moved == 0.0, "%s: frozen particles never moved while frozen (largest displacement %g m)"
+                     % (label, moved))
+
+
+def check_wake_only(log, label):
+    start = log[0]["frozen"] + log[0]["activated"]
+    decktest.require(0 < log[-1]["frozen"] < start and all(row["refrozen"] == 0 for row in log) and
+                     all(b["frozen"] <= a["frozen"] for a, b in zip(log, log[1:])),
+                     "%s: %d particles frozen at the start, %d still frozen at the end, none frozen again, "
+                     "frozen never rises" % (label, start, log[-1]["frozen"]))
 
 
 def check_bad_fix_input(workdir):
@@ -111,7 +147,8 @@ fix zone all active_zone/mesh ${zoneArgs}
         ("mesh tool distance 0.2 frozen_group all", "frozen_group 'all' must be an existing group other than 'all'"),
         ("mesh tool distance 0.2 frozen_group frozen reach 1", "unknown keyword 'reach' (valid: mesh, distance, frozen_group"),
         ("mesh tool distance 0.2 frozen_group", "keyword 'frozen_group' without value"),
-    )
+    ) + tuple(("mesh tool distance 0.2 frozen_group frozen " + REST.replace(good, bad), expected)
+              for good, bad, expected in BAD_REST)
     exe, env = decktest.command("launcher", 1)
     for args, expected in cases:
         proc = subprocess.run(exe + ["-in", "zone_input.in", "-log", "none", "-var", "zoneArgs", args],
@@ -124,7 +161,13 @@ fix zone all active_zone/mesh ${zoneArgs}
 def check_bad_deck_input(workdir):
     for extra, expected in ((["--var", "activeZone", "2"], "activeZone = 2 is outside its valid range (0 or 1)"),
                             (["--var", "activeZoneSafetyFactor", "-1"],
-                             "activeZoneSafetyFactor = -1 is outside its valid range (> 0)")):
+                             "activeZoneSafetyFactor = -1 is outside its valid range (> 0)"),
+                            (["--var", "activeZoneRefreeze", "3"],
+                             "activeZoneRefreeze = 3 is outside its valid range (0 or 1)"),
+                            (["--var", "activeZoneRestSpeed", "0"],
+                             "activeZoneRestSpeed = 0 m/s is outside its valid range (> 0)"),
+                            (["--var", "activeZoneWakeSpeed", "0.01"],
+                             "activeZoneWakeSpeed = 0.01 m/s is outside its valid range (> activeZoneRestSpeed")):
         code, text = driver(os.path.join(workdir, "bad"), os.path.join(workdir, "bad-bins"), *extra, ranks=1)
         decktest.require(code != 0 and expected in text,
                          "driver with %s fails with %r (exit %d)" % (" ".join(extra), expected, code))
@@ -135,28 +178,39 @@ def test():
     check_bad_fix_input(workdir)
     check_bad_deck_input(workdir)
     cache = os.path.join(workdir, "bins")
-    zone_dir, off_dir, serial_dir = (os.path.join(workdir, name) for name in ("zone", "off", "zone-ranks"))
-    zone, _ = run_case(zone_dir, cache)
-    check_reach(cut_screen(zone_dir))
-    zone_log = read_log(zone_dir)
-    check_frozen_stay(zone_log, "2 ranks")
+    window_dir, wake_dir, off_dir = (os.path.join(workdir, name) for name in ("window", "wake", "off"))
+    window, window_screen = run_case(window_dir, cache)
+    screen = cut_screen(window_dir)
+    check_reach(screen)
+    bound = BOUND_LINE.search(screen)
+    decktest.require(bound is not None and "active zone: refreeze at rest for rest_time" in screen,
+                     "the cut prints the window's thresholds and its draught bound")
+    window_log = read_log(window_dir)
+    check_frozen_stay(window_log, "window, 2 ranks", particles(window_screen))
 
+    wake, wake_screen = run_case(wake_dir, cache, "--var", "activeZoneRefreeze", "0")
+    wake_log = read_log(wake_dir)
+    check_frozen_stay(wake_log, "wake only, 2 ranks", particles(wake_screen))
+    check_wake_only(wake_log, "wake only, 2 ranks")
     for ranks in (1, 4):
-        ranks_dir = "%s-%d" % (serial_dir, ranks)
-        code, _ = driver(ranks_dir, cache, "--bin-ranks", str(RANKS), ranks=ranks)
-        decktest.require(code == 0, "the zone case on %d ranks runs (exit %d)" % (ranks, code))
-        decktest.require(read_log(ranks_dir) == zone_log,
-                         "%d and 2 ranks: the same particles frozen and activated at the same steps (%d rows)"
-                         % (ranks, len(zone_log)))
+        ranks_dir = "%s-%d" % (wake_dir, ranks)
+        code, _ = driver(ranks_dir, cache, "--bin-ranks", str(RANKS), "--var", "activeZoneRefreeze", "0",
+                         ranks=ranks)
+        decktest.require(code == 0, "the wake-only case on %d ranks runs (exit %d)" % (ranks, code))
+        decktest.require(read_log(ranks_dir) == wake_log,
+                         "wake only, %d and 2 ranks: the same particles frozen and activated at the same steps "
+                         "(%d rows)" % (ranks, len(wake_log)))
 
     off, _ = run_case(off_dir, cache, "--var", "activeZone", "0")
     decktest.require("active zone" not in cut_screen(off_dir) and
                      not os.path.exists(os.path.join(off_dir, "active_zone.csv")),
                      "activeZone 0: no zone, no log")
-    difference = zone["draught_mean_N"] - off["draught_mean_N"]
-    decktest.require(abs(difference) <= DRAUGHT_BOUND * off["draught_mean_N"],
-                     "steady draught %.1f N with the zone, %.1f N without: difference %.1f N within %g%%"
-                     % (zone["draught_mean_N"], off["draught_mean_N"], difference, 100 * DRAUGHT_BOUND))
+    for label, case, allowed in (("wake only", wake, DRAUGHT_BOUND * off["draught_mean_N"]),
+                                 ("window", window, DRAUGHT_BOUND * off["draught_mean_N"] + float(bound.group(1)))):
+        difference = case["draught_mean_N"] - off["draught_mean_N"]
+        decktest.require(abs(difference) <= allowed,
+                         "%s: steady draught %.1f N, %.1f N without a zone: difference %.1f N within %.1f N"
+                         % (label, case["draught_mean_N"], off["draught_mean_N"], difference, allowed))
     decktest.cleanup(workdir)
 
 
