@@ -230,7 +230,6 @@ size_t FixActiveZoneMesh::appendFrozenCentres(const std::vector<double> &local)
   const int count = static_cast<int>(local.size());
   std::vector<int> counts(comm->nprocs), offsets(comm->nprocs, 0);
   MPI_Allgather(&count, 1, MPI_INT, &counts[0], 1, MPI_INT, world);
-  const size_t before = frozenCentres.size();
   for (int p = 1; p < comm->nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
   const size_t added = static_cast<size_t>(offsets[comm->nprocs - 1]) + counts[comm->nprocs - 1];
   if (added == 0) return 0;
@@ -238,7 +237,7 @@ size_t FixActiveZoneMesh::appendFrozenCentres(const std::vector<double> &local)
   MPI_Allgatherv(local.empty() ? NULL : &local[0], count, MPI_DOUBLE, &all[0], &counts[0],
                  &offsets[0], MPI_DOUBLE, world);
   frozenCentres.insert(frozenCentres.end(), all.begin(), all.end());
-  return (frozenCentres.size() - before) / 3;
+  return added / 3;
 }
 
 void FixActiveZoneMesh::freeze(int i)
@@ -275,10 +274,7 @@ void FixActiveZoneMesh::setup_pre_exchange()
     set_arrays(i);
     if ((mask[i] & groupbit) && !withinReach(lo, hi, x[i], activationDistance)) freeze(i);
     // Also the atoms a restart file left in frozen_group.
-    if (mask[i] & frozenBit) {
-      for (int d = 0; d < 3; d++) frozenAt[i][d] = x[i][d];
-      local.insert(local.end(), x[i], x[i] + 3);
-    }
+    if (mask[i] & frozenBit) local.insert(local.end(), x[i], x[i] + 3);
   }
   frozenAtStart = appendFrozenCentres(local);
   if (comm->me == 0) printSettings();

@@ -74,11 +74,12 @@ def summary(rows, decks):
             means = {case: [by[case][s]["draught_N"] for s in seeds] for case in ("window", "off")}
             spread = statistics.stdev(means["off"]) if len(seeds) > 1 else float("nan")
             difference = statistics.mean(means["window"]) - statistics.mean(means["off"])
+            verdict = ("one seed, no spread" if len(seeds) < 2 else
+                       "within the spread" if abs(difference) <= spread else "OUTSIDE the spread")
             print("%s: speed-up over activeZone 0 %.2f x (median of %s); steady draught %.1f N with the window, "
-                  "%.1f N without (seeds' std %.1f N): difference %+.1f N, %s the spread"
+                  "%.1f N without (seeds' std %.1f N): difference %+.1f N, %s"
                   % (deck, statistics.median(ratios), ", ".join("%.2f" % r for r in ratios),
-                     statistics.mean(means["window"]), statistics.mean(means["off"]), spread, difference,
-                     "within" if abs(difference) <= spread else "OUTSIDE"))
+                     statistics.mean(means["window"]), statistics.mean(means["off"]), spread, difference, verdict))
         long_seeds = sorted(set(by["long window"]) & set(by["window"]))
         if long_seeds:
             ratios = [by["long window"][s]["s_per_m"] / by["window"][s]["s_per_m"] for s in long_seeds]
