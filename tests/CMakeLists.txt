@@ -48,6 +48,7 @@ soil_unit_test(test_strength_scatter soil_bond_kernel)
 soil_unit_test(test_bond_batch soil_bond_kernel)
 soil_unit_test(test_uee soil_uee)
 soil_unit_test(test_blade_geometry soil_blade_geometry)
+soil_unit_test(test_tool_geometry soil_tool_geometry)
 
 # --- deck tests: real LIGGGHTS runs through the entry points, label `deck` --
 set(SOIL_DECK_ENVIRONMENT
@@ -55,6 +56,7 @@ set(SOIL_DECK_ENVIRONMENT
   "SOIL_PRELOAD_LIBRARY=$<TARGET_FILE:liggghts_soil_preload>"
   "SOIL_STOCK_LIGGGHTS=${LIGGGHTS_EXECUTABLE}"
   "SOIL_BLADE=$<TARGET_FILE:soil-blade>"
+  "SOIL_TOOL=$<TARGET_FILE:soil-tool>"
   "SOIL_UEE=$<TARGET_FILE:soil-uee>"
   "PYTHONDONTWRITEBYTECODE=1")
 if(TARGET liggghts-soil-overlay)

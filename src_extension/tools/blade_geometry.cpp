@@ -27,13 +27,6 @@ Vec3 unit(const Vec3& a) {
   return (1.0 / length) * a;
 }
 
-void require(bool ok, const char* option, const std::string& validRange, double value) {
-  if (ok) return;
-  std::ostringstream message;
-  message << option << " must be " << validRange << " (got " << value << ")";
-  throw std::invalid_argument(message.str());
-}
-
 // Rectangle p, p+e1, p+e1+e2, p+e2 as two triangles whose winding and normal follow e1 x e2.
 void appendQuad(std::vector<Facet>& facets, const Vec3& p, const Vec3& e1, const Vec3& e2) {
   const Vec3 normal = unit(cross(e1, e2));
@@ -43,21 +36,30 @@ void appendQuad(std::vector<Facet>& facets, const Vec3& p, const Vec3& e1, const
 
 }  // namespace
 
+void requireOption(bool ok, const char* option, const std::string& validRange, double value) {
+  if (ok) return;
+  std::ostringstream message;
+  message << option << " must be " << validRange << " (got " << value << ")";
+  throw std::invalid_argument(message.str());
+}
+
+Vec3 windingNormal(const Vec3& a, const Vec3& b, const Vec3& c) { return unit(cross(b - a, c - a)); }
+
 void validate(const BladeSpec& spec) {
   const struct {
     const char* option;
     double value;
   } placements[] = {{"--surface-z", spec.surfaceHeight}, {"--tip-x", spec.tipX}, {"--centre-y", spec.centreY}};
   for (const auto& placement : placements)
-    require(std::isfinite(placement.value), placement.option, "finite, in m", placement.value);
+    requireOption(std::isfinite(placement.value), placement.option, "finite, in m", placement.value);
 
   // NaN fails every comparison below; isfinite also rules out infinite lengths.
-  require(spec.bladeWidth > 0.0 && std::isfinite(spec.bladeWidth), "--width", "> 0 m", spec.bladeWidth);
-  require(spec.rakeAngleDeg > 0.0 && spec.rakeAngleDeg <= 90.0, "--rake", "in (0, 90] deg", spec.rakeAngleDeg);
-  require(spec.workingDepth > 0.0 && std::isfinite(spec.workingDepth), "--depth", "> 0 m", spec.workingDepth);
-  require(spec.bladeThickness > 0.0 && std::isfinite(spec.bladeThickness), "--thickness", "> 0 m",
+  requireOption(spec.bladeWidth > 0.0 && std::isfinite(spec.bladeWidth), "--width", "> 0 m", spec.bladeWidth);
+  requireOption(spec.rakeAngleDeg > 0.0 && spec.rakeAngleDeg <= 90.0, "--rake", "in (0, 90] deg", spec.rakeAngleDeg);
+  requireOption(spec.workingDepth > 0.0 && std::isfinite(spec.workingDepth), "--depth", "> 0 m", spec.workingDepth);
+  requireOption(spec.bladeThickness > 0.0 && std::isfinite(spec.bladeThickness), "--thickness", "> 0 m",
           spec.bladeThickness);
-  require(spec.surfaceClearance >= 0.0 && std::isfinite(spec.surfaceClearance), "--clearance", ">= 0 m",
+  requireOption(spec.surfaceClearance >= 0.0 && std::isfinite(spec.surfaceClearance), "--clearance", ">= 0 m",
           spec.surfaceClearance);
 
   // The tip is the back edge, so the face's bottom edge rides thickness*cos(rake) higher and must
@@ -66,7 +68,7 @@ void validate(const BladeSpec& spec) {
   std::ostringstream thicknessLimit;
   thicknessLimit << "< depth / cos(rake) = " << spec.workingDepth / cosRake
                  << " m so that the cutting face reaches below the soil surface";
-  require(spec.bladeThickness * cosRake < spec.workingDepth, "--thickness", thicknessLimit.str(),
+  requireOption(spec.bladeThickness * cosRake < spec.workingDepth, "--thickness", thicknessLimit.str(),
           spec.bladeThickness);
 }
 

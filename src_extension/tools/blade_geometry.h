@@ -52,6 +52,12 @@ struct BladeLayout {
 // Throws std::invalid_argument naming the command-line option and its valid range.
 void validate(const BladeSpec& spec);
 
+// Throws std::invalid_argument "<option> must be <validRange> (got <value>)" unless ok.
+void requireOption(bool ok, const char* option, const std::string& validRange, double value);
+
+// Unit normal of the triangle a, b, c by its counter-clockwise winding.
+Vec3 windingNormal(const Vec3& a, const Vec3& b, const Vec3& c);
+
 // Validates, then places the blade.
 BladeLayout layOutBlade(const BladeSpec& spec);
 
