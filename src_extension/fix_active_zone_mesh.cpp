@@ -23,12 +23,16 @@ using namespace FixConst;
 
 namespace {
 const char *const kUsage =
-    "usage: fix ID active-group active_zone/mesh mesh MESH-ID distance L frozen_group GROUP-ID";
+    "usage: fix ID active-group active_zone/mesh mesh MESH-ID [MESH-ID ...] distance L frozen_group GROUP-ID";
+bool isKeyword(const char *word)
+{
+  return strcmp(word, "mesh") == 0 || strcmp(word, "distance") == 0 || strcmp(word, "frozen_group") == 0;
+}
 }
 
 FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
-  : Fix(lmp, narg, arg), activationDistance(-1.0), frozenBit(0), meshFix(NULL),
-    frozeOnce(false), frozenAtStart(0)
+  : Fix(lmp, narg, arg), activationDistance(-1.0), frozenBit(0), frozeOnce(false),
+    frozenAtStart(0)
 {
   char message[512];
   const char *frozenName = NULL;
@@ -40,7 +44,9 @@ FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
       error->all(FLERR, message);
     }
     if (strcmp(arg[iarg], "mesh") == 0) {
-      meshId = arg[iarg + 1];
+      // The IDs up to the next keyword: several meshes are the tools of a rig.
+      while (iarg + 1 < narg && !isKeyword(arg[iarg + 1])) meshIds.push_back(arg[++iarg]);
+      --iarg;
     } else if (strcmp(arg[iarg], "distance") == 0) {
       if (!soilargs::readNumber(arg[iarg + 1], activationDistance) || !(activationDistance > 0.0)) {
         snprintf(message, sizeof(message),
@@ -58,7 +64,7 @@ FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
       error->all(FLERR, message);
     }
   }
-  const char *missing = meshId.empty() ? "mesh" : activationDistance < 0.0 ? "distance"
+  const char *missing = meshIds.empty() ? "mesh" : activationDistance < 0.0 ? "distance"
                         : !frozenName ? "frozen_group" : NULL;
   if (missing) {
     snprintf(message, sizeof(message),
@@ -76,7 +82,7 @@ FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
   }
   frozenBit = group->bitmask[frozenGroup];
 
-  findMesh();
+  for (size_t m = 0; m < meshIds.size(); m++) findMesh(meshIds[m]);
   force_reneighbor = 1;
   next_reneighbor = -1;
   vector_flag = 1;
@@ -92,15 +98,15 @@ int FixActiveZoneMesh::setmask()
   return PRE_EXCHANGE | POST_INTEGRATE;
 }
 
-FixMeshSurface *FixActiveZoneMesh::findMesh() const
+FixMeshSurface *FixActiveZoneMesh::findMesh(const std::string &id) const
 {
   FixMeshSurface *mesh =
-      dynamic_cast<FixMeshSurface *>(modify->find_fix_id(meshId.c_str()));
+      dynamic_cast<FixMeshSurface *>(modify->find_fix_id(id.c_str()));
   if (!mesh) {
     char message[512];
     snprintf(message, sizeof(message),
              "fix active_zone/mesh: mesh '%s' is not the ID of a fix mesh/surface (the tool)",
-             meshId.c_str());
+             id.c_str());
     error->all(FLERR, message);
   }
   return mesh;
@@ -108,44 +114,50 @@ FixMeshSurface *FixActiveZoneMesh::findMesh() const
 
 void FixActiveZoneMesh::init()
 {
-  // Looked up every run: the mesh fix may have been replaced in between.
-  meshFix = findMesh();
+  // Looked up every run: a mesh fix may have been replaced in between.
+  meshFixes.clear();
+  for (size_t m = 0; m < meshIds.size(); m++) meshFixes.push_back(findMesh(meshIds[m]));
 }
 
-void FixActiveZoneMesh::toolBounds(double *lo, double *hi) const
+void FixActiveZoneMesh::toolBounds(std::vector<double> &boxes) const
 {
   // Of this step's nodes, over every rank's own triangles. (The mesh's own
   // global box takes in the origin when a rank owns no triangle.)
-  TriMesh *mesh = meshFix->triMesh();
-  double extent[6];  // -lo, hi: one maximum reduction for both
-  for (int d = 0; d < 6; d++) extent[d] = -std::numeric_limits<double>::max();
-  const int triangles = mesh->sizeLocal();
-  for (int t = 0; t < triangles; t++)
-    for (int n = 0; n < 3; n++) {
-      double node[3];
-      mesh->node(t, n, node);
-      for (int d = 0; d < 3; d++) {
-        extent[d] = std::max(extent[d], -node[d]);
-        extent[3 + d] = std::max(extent[3 + d], node[d]);
+  const size_t meshes = meshFixes.size();
+  std::vector<double> extent(6 * meshes, -std::numeric_limits<double>::max());  // -lo, hi of each
+  for (size_t m = 0; m < meshes; m++) {
+    TriMesh *mesh = meshFixes[m]->triMesh();
+    double *e = &extent[6 * m];
+    const int triangles = mesh->sizeLocal();
+    for (int t = 0; t < triangles; t++)
+      for (int n = 0; n < 3; n++) {
+        double node[3];
+        mesh->node(t, n, node);
+        for (int d = 0; d < 3; d++) {
+          e[d] = std::max(e[d], -node[d]);
+          e[3 + d] = std::max(e[3 + d], node[d]);
+        }
       }
-    }
-  double global[6];
-  MPI_Allreduce(extent, global, 6, MPI_DOUBLE, MPI_MAX, world);
-  for (int d = 0; d < 3; d++) {
-    lo[d] = -global[d];
-    hi[d] = global[3 + d];
   }
+  boxes.resize(6 * meshes);
+  MPI_Allreduce(&extent[0], &boxes[0], static_cast<int>(6 * meshes), MPI_DOUBLE, MPI_MAX, world);
+  for (size_t k = 0; k < 6 * meshes; k += 6)
+    for (int d = 0; d < 3; d++) boxes[k + d] = -boxes[k + d];
 }
 
-bool FixActiveZoneMesh::withinReach(const double *lo, const double *hi, const double *x,
+bool FixActiveZoneMesh::withinReach(const std::vector<double> &boxes, const double *x,
                                     double distance) const
 {
-  double distanceSq = 0.0;
-  for (int d = 0; d < 3; d++) {
-    const double outside = x[d] < lo[d] ? lo[d] - x[d] : x[d] > hi[d] ? x[d] - hi[d] : 0.0;
-    distanceSq += outside * outside;
+  for (size_t k = 0; k < boxes.size(); k += 6) {
+    const double *lo = &boxes[k], *hi = &boxes[k + 3];
+    double distanceSq = 0.0;
+    for (int d = 0; d < 3; d++) {
+      const double outside = x[d] < lo[d] ? lo[d] - x[d] : x[d] > hi[d] ? x[d] - hi[d] : 0.0;
+      distanceSq += outside * outside;
+    }
+    if (distanceSq < distance * distance) return true;
   }
-  return distanceSq < distance * distance;
+  return false;
 }
 
 void FixActiveZoneMesh::gatherFrozenCentres()
@@ -171,15 +183,15 @@ void FixActiveZoneMesh::setup_pre_exchange()
 {
   if (frozeOnce) return;
   frozeOnce = true;
-  double lo[3], hi[3];
-  toolBounds(lo, hi);
+  std::vector<double> boxes;
+  toolBounds(boxes);
   int *mask = atom->mask;
   double **x = atom->x;
   double **v = atom->v;
   double **omega = atom->omega;
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit) || withinReach(lo, hi, x[i], activationDistance)) continue;
+    if (!(mask[i] & groupbit) || withinReach(boxes, x[i], activationDistance)) continue;
     mask[i] = (mask[i] & ~groupbit) | frozenBit;
     // A frozen particle is at rest: a velocity left from before would drag
     // the tangential springs of its contacts with active neighbours.
@@ -189,10 +201,12 @@ void FixActiveZoneMesh::setup_pre_exchange()
   }
   gatherFrozenCentres();
   if (comm->me == 0) {
-    char message[256];
+    std::string meshes;
+    for (size_t m = 0; m < meshIds.size(); m++) meshes += (m ? " " : "") + meshIds[m];
+    char message[512];
     snprintf(message, sizeof(message),
              "active zone: %zu particles frozen beyond %g m of mesh %s\n", frozenAtStart,
-             activationDistance, meshId.c_str());
+             activationDistance, meshes.c_str());
     if (screen) fputs(message, screen);
     if (logfile) fputs(message, logfile);
   }
@@ -202,13 +216,13 @@ void FixActiveZoneMesh::post_integrate()
 {
   int *mask = atom->mask;
   // Every rank holds the centres of all frozen particles, which do not move,
-  // and the same box of the mesh: all decide alike.
-  double lo[3], hi[3];
-  toolBounds(lo, hi);
+  // and the same boxes of the meshes: all decide alike.
+  std::vector<double> boxes;
+  toolBounds(boxes);
   const size_t entries = frozenCentres.size();
   bool reached = false;
   for (size_t k = 0; k < entries && !reached; k += 3)
-    reached = withinReach(lo, hi, &frozenCentres[k], activationDistance);
+    reached = withinReach(boxes, &frozenCentres[k], activationDistance);
   if (!reached) return;
 
   // Once the tool reaches one, all frozen particles within a further skin
@@ -218,12 +232,12 @@ void FixActiveZoneMesh::post_integrate()
   double **x = atom->x;
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++) {
-    if ((mask[i] & frozenBit) && withinReach(lo, hi, x[i], batchDistance))
+    if ((mask[i] & frozenBit) && withinReach(boxes, x[i], batchDistance))
       mask[i] = (mask[i] & ~frozenBit) | groupbit;
   }
   size_t kept = 0;
   for (size_t k = 0; k < entries; k += 3) {
-    if (withinReach(lo, hi, &frozenCentres[k], batchDistance)) continue;
+    if (withinReach(boxes, &frozenCentres[k], batchDistance)) continue;
     for (int d = 0; d < 3; d++) frozenCentres[kept + d] = frozenCentres[k + d];
     kept += 3;
   }

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // fix active_zone/mesh: keeps the particles far from a tool frozen (not
 // integrated, their mutual pairs not computed) and activates them, once and
-// for good, when the tool's bounding box comes within a distance L of them.
+// for good, when the bounding box of a tool's mesh (one or several: a rig)
+// comes within a distance L of them.
 
 #ifdef FIX_CLASS
 
@@ -34,15 +35,17 @@ class FixActiveZoneMesh : public Fix {
   int frozenGroupBit() const { return frozenBit; }
 
  private:
-  class FixMeshSurface *findMesh() const;
-  void toolBounds(double *lo, double *hi) const;
-  bool withinReach(const double *lo, const double *hi, const double *x, double distance) const;
+  class FixMeshSurface *findMesh(const std::string &id) const;
+  // lo, hi of each mesh's box: 6 values per mesh.
+  void toolBounds(std::vector<double> &boxes) const;
+  // Within `distance` of the nearest box.
+  bool withinReach(const std::vector<double> &boxes, const double *x, double distance) const;
   void gatherFrozenCentres();
 
-  std::string meshId;
+  std::vector<std::string> meshIds;
   double activationDistance;  // L (m), from the particle centre to the tool's box
   int frozenBit;              // mask bit of frozen_group
-  class FixMeshSurface *meshFix;
+  std::vector<class FixMeshSurface *> meshFixes;
   bool frozeOnce;             // the zone is set once, in the first run; later runs only activate
   // x, y, z of every frozen particle of all ranks, the same list on each.
   std::vector<double> frozenCentres;
