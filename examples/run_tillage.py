@@ -6,6 +6,8 @@ beside the Universal Earthmoving Equation's, for the coarse or the fine soil.
     python3 examples/run_tillage.py --soil coarse [--ranks 2] [--var NAME VALUE ...]
         [--launcher PATH] [--blade PATH] [--uee PATH] [--output-dir DIR]
         [--cache-dir DIR] [--reduced] [--bin-ranks N]
+        [--tool FILE.stl|SHAPE [--tool-units m|mm|in] [--depth D] [--tool-y Y]
+         [--tool-reference X Y Z] [--tool-param NAME VALUE ...] | --rig FILE.toml]
 
 The deck's inputs, their units and defaults are read from the decks themselves
 (examples/<soil>_soil/soil.in and examples/common/*_inputs.in, soil_properties.in,
@@ -31,6 +33,7 @@ import tempfile
 import time
 
 import soil_tools
+import tool_scene
 from soil_tools import SoilError
 
 EXAMPLES_DIR = os.path.dirname(os.path.abspath(__file__))
@@ -44,7 +47,7 @@ SOIL_INPUT_FILES = ("preset.in", "soil_properties.in")
 BIN_INPUT_FILES = ("bin_inputs.in",)
 BLADE_INPUT_FILES = ("blade_inputs.in", "tillage.in")
 # Set by this driver, not by --var.
-DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade", "soilUee")
+DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade", "soilUee", "toolMode")
 # Deck files a cached bin was built by: editing one invalidates the cache.
 BIN_DECK_FILES = ("preset.in", "soil_properties.in", "strength_rule.in", "bin_inputs.in", "bin.in",
                   "settle.in", "soil_model.in", "time_step.in", "bonding.in", "tillage.in")
@@ -257,7 +260,7 @@ def uee_draughts(uee, classes, variables):
     return uee_column(uee_solutions(uee, classes, variables), "F_N")
 
 
-def soil_response(result, classes, variables, solutions, output_dir):
+def soil_response(result, classes, variables, solutions, output_dir, tools=None):
     """Furrow, heave, throw and rupture distance of the cut (examples/soil_response.py)
     from its start and end snapshots; adds their figures and files to result. A cut
     too short to leave a furrow behind the blade gets {"not_measured": why}: the
@@ -275,13 +278,18 @@ def soil_response(result, classes, variables, solutions, output_dir):
 
     def built(name):  # the bin's own value: a preset may have set it
         return float(soil_tools.last_match(state_lines, re.compile(BUILT_LINE % name), name, state).group(1))
+    geometry = tool_scene.response_geometry(tools, value("binSoilDepth")) if tools else {}
+    if isinstance(geometry, str):
+        result["soil_response"] = {"not_measured": geometry}
+        return
     scene = response.Scene(
         bin_length=value("binLength"), bin_width=value("binWidth"), soil_depth=value("binSoilDepth"),
         diameter=built("particleDiameter"), largest_diameter=built("largestDiameter"),
-        blade_width=value("bladeWidth"), blade_depth=value("bladeDepth"), rake_deg=value("bladeRakeAngle"),
+        blade_width=geometry.get("width", value("bladeWidth")), blade_depth=value("bladeDepth"),
+        rake_deg=geometry.get("rake_deg", value("bladeRakeAngle")),
         thickness=value("bladeThickness"), clearance=value("bladeClearance"), blade_speed=value("bladeSpeed"),
         edge_x=value("cutLength"), packing=built("corePacking"), start_edge_x=-value("bladeStartGap"),
-        steady_start_x=value("steadyStartDistance"))
+        steady_start_x=value("steadyStartDistance"), tool_outline=geometry.get("outline"))
     betas = {model: None if isinstance(beta, str) else beta
              for model, beta in uee_column(solutions, "beta_N_gamma_deg").items()}
     dump = os.path.join(output_dir, "soil_positions.dump")
@@ -404,13 +412,14 @@ def cut_summary(lines, log_path):
 
 
 def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
-             output_dir=None, cache_dir=None, reduced=False, report=print, bin_ranks=None):
+             output_dir=None, cache_dir=None, reduced=False, report=print, bin_ranks=None, tools=None):
     """Runs one tillage case and returns a dict of results: the steady draught
     (draught_mean_N, draught_std_N, its window and sample count), vertical
     mean, bulk density, particle counts, UEE draughts, wall times, file paths.
     Raises soil_tools.SoilError on failure (exit_code 2: bad input or a missing
     tool; 1: a run failed). bin_ranks: the ranks that settle and bond the bin (default
-    `ranks`), so that cuts on different numbers of ranks can start from one bin."""
+    `ranks`), so that cuts on different numbers of ranks can start from one bin.
+    tools: tool_scene.ToolRequest list (--tool, --rig) pulled instead of the blade."""
     given, classes = case_inputs(soil, variables, ranks, reduced)
     bin_ranks = ranks if bin_ranks is None else bin_ranks
     if int(bin_ranks) < 1:
@@ -418,11 +427,18 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
     launcher = soil_tools.find_tool("launcher", launcher)
     blade = soil_tools.find_tool("blade", blade)
     uee = soil_tools.find_tool("uee", uee)
+    if tools:  # checked and placed before anything is written
+        tools, tool_variables = tool_scene.prepare(
+            tools, variables or {}, given, lambda name: effective_value(classes, given, name),
+            lambda name: soil_file(soil, name), soil_tools.find_tool("tool"), uee)
+        given.update(tool_variables)
     soil_tools.mpirun(ranks)  # mpirun is there
     output_dir = fresh_output_dir(output_dir, soil, reduced)
+    if tools:
+        tool_scene.write_includes(tools, output_dir)
     cache_dir = os.path.abspath(cache_dir or os.environ.get("SOIL_BIN_CACHE") or
                                 os.path.join(EXAMPLES_DIR, "output", "bins"))
-    deck_variables = dict(given, soilBlade=blade, soilUee=uee)
+    deck_variables = dict(given, soilBlade=blade, soilUee=uee, toolMode="tools" if tools else "blade")
 
     started = time.time()
     bin_dir = cached_bin(soil, classes, deck_variables, bin_ranks, launcher, cache_dir,
@@ -436,7 +452,8 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
 
     with open(os.path.join(bin_dir, "bin.log")) as handle:
         bin_lines = handle.read().splitlines()
-    solutions = uee_solutions(uee, classes, given)
+    solutions = uee_solutions(uee, classes, given) if not tools else {
+        model: tool_scene.NO_REFERENCE for model in ("narrow", "wide")}
     result = dict(cut_summary(lines, cut_log), **{
         "soil": soil, "reduced": reduced, "variables": given, "ranks": ranks,
         "uee_draught_N": uee_column(solutions, "F_N"), "bin_dir": bin_dir,
@@ -446,8 +463,14 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
         "broken_bonds_csv": os.path.join(output_dir, "broken.csv"),
         "plot_png": os.path.join(output_dir, "force_history.png"),
     })
-    plot_forces(read_series(result["series_csv"]), result, result["plot_png"])
-    soil_response(result, classes, given, solutions, output_dir)
+    series = read_series(result["series_csv"])
+    if tools:
+        result["tools"] = tool_scene.tool_results(
+            tools, series, result["steady_window_m"][0],
+            lambda width, rake, depth: uee_draughts(uee, classes, dict(
+                given, bladeWidth=str(width), bladeRakeAngle=str(rake), bladeDepth=str(depth))))
+    plot_forces(series, result, result["plot_png"])
+    soil_response(result, classes, given, solutions, output_dir, tools)
     if float(effective_value(classes, given, "vtk")) == 1:
         write_broken_bond_vtk(result["broken_bonds_csv"], os.path.join(output_dir, "vtk", "broken_bonds.vtk"))
     with open(os.path.join(output_dir, "result.json"), "w") as handle:
@@ -497,9 +520,10 @@ def summary(result):
         "DEM steady draught  %8.1f N  (std %.1f N over %d samples of %g s, blade edge %.3g-%.3g m; vertical %.1f N)"
         % (mean, result["draught_std_N"], result["steady_samples"], result["output_interval_s"], start, end,
            result["vertical_mean_N"]),
+    ] + (tool_scene.summary_lines(result["tools"]) if "tools" in result else [
         uee_line("narrow", "McKyes & Ali side crescents", uee["narrow"], mean),
         uee_line("wide", "2-D wedge", uee["wide"], mean),
-    ] + soil_response_lines(result["soil_response"]) + [
+    ]) + soil_response_lines(result["soil_response"]) + [
         "wall time: bin %s, cut %s; files: %s, %s" % (format_duration(result["bin_wall_s"]),
                                                      format_duration(result["cut_wall_s"]),
                                                      result["series_csv"], result["plot_png"]),
@@ -528,9 +552,11 @@ def main(argv=None):
     parser.add_argument("--cache-dir", help="settled bins (default $SOIL_BIN_CACHE or examples/output/bins)")
     parser.add_argument("--reduced", action="store_true", help="the small test scene")
     parser.add_argument("--bin-ranks", type=int, help="MPI ranks of the bin stage (default --ranks)")
+    tool_scene.add_arguments(parser)
     args = parser.parse_args(argv)
     result = run_case(args.soil, dict(args.var), args.ranks, args.launcher, args.blade, args.uee,
-                      args.output_dir, args.cache_dir, args.reduced, bin_ranks=args.bin_ranks)
+                      args.output_dir, args.cache_dir, args.reduced, bin_ranks=args.bin_ranks,
+                      tools=tool_scene.from_arguments(args))
     print(summary(result))
     return 0
 

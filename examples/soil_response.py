@@ -50,6 +50,7 @@ class Scene:
     packing: float
     start_edge_x: float = 0.0     # cutting edge at the start of the cut
     steady_start_x: float = 0.0   # edge position where the steady window starts
+    tool_outline: list = None     # a tool's (x, z) side outline at the start; None: the blade plate
 
 
 @dataclass
@@ -339,6 +340,9 @@ def pyplot():
 def blade_side_outline(scene):
     """(x, z) corners of the blade plate at the end of the cut, seen along y:
     cutting edge, tip, top of the back, top of the face."""
+    if scene.tool_outline is not None:
+        travel = scene.edge_x - scene.start_edge_x
+        return np.array([(x + travel, z) for x, z in scene.tool_outline])
     rake = math.radians(scene.rake_deg)
     surface = scene.soil_depth
     edge = (scene.edge_x, surface - scene.blade_depth + scene.thickness * math.cos(rake))

@@ -57,6 +57,7 @@ Tool = collections.namedtuple("Tool", "option variable name built")
 TOOLS = {
     "launcher": Tool("--launcher", "SOIL_LAUNCHER", "liggghts-soil", "liggghts-soil"),
     "blade": Tool("--blade", "SOIL_BLADE", "soil-blade", "src_extension/tools/soil-blade"),
+    "tool": Tool(None, "SOIL_TOOL", "soil-tool", "src_extension/tools/soil-tool"),
     "uee": Tool("--uee", "SOIL_UEE", "soil-uee", "calibration/soil-uee"),
     "stock": Tool(None, "SOIL_STOCK_LIGGGHTS", "liggghts", None),
     "preload": Tool(None, "SOIL_PRELOAD_LIBRARY", None, "libliggghts_soil_preload.so"),
