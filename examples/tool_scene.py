@@ -179,12 +179,13 @@ def below_surface(facets, surface):
 
 def effective_rake(facets, surface):
     """Rake (deg, from the horizontal) of the mean outward normal of the faces that
-    look ahead below the surface, each weighted by its frontal (projected) area: a
-    flat blade's own rake angle. For the failure-zone reach only."""
+    look ahead and up below the surface (those that lift the soil), each weighted by
+    its frontal (projected) area: a flat blade's own rake angle. For the failure-zone
+    reach only."""
     nx = nz = 0.0
     for facet in facets:
         normal, area = tool_stl.facet_normal_area(facet)
-        if normal[0] > 0 and sum(v[2] for v in facet) / 3.0 < surface:
+        if normal[0] > 0 and normal[2] >= 0 and sum(v[2] for v in facet) / 3.0 < surface:
             nx += area * normal[0] * normal[0]
             nz += area * normal[0] * normal[2]
     if nx == 0.0:

@@ -160,11 +160,14 @@ def check_facets(facets, path):
         seen[key] = k
         for i in range(3):
             edges.setdefault(tuple(sorted((nodes[i], nodes[(i + 1) % 3]))), []).append(k)
-    for edge, owners in edges.items():
-        if len(owners) > LIGGGHTS_EDGE_NEIGHBOURS + 1:
-            raise SoilError("tool file %s: %d facets (%s) share one edge; LIGGGHTS allows a facet %d edge "
-                            "neighbours" % (path, len(owners), ", ".join(map(str, owners[:8])),
-                                            LIGGGHTS_EDGE_NEIGHBOURS))
+    neighbours = [0] * (len(facets) + 1)
+    for owners in edges.values():
+        for k in owners:
+            neighbours[k] += len(owners) - 1
+    for k, count in enumerate(neighbours):
+        if count > LIGGGHTS_EDGE_NEIGHBOURS:
+            raise SoilError("tool file %s, facet %d shares its edges with %d facets; LIGGGHTS allows %d (edges of "
+                            "more than two facets)" % (path, k, count, LIGGGHTS_EDGE_NEIGHBOURS))
     return sum(1 for owners in edges.values() if len(owners) == 1)
 
 

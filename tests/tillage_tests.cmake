@@ -9,3 +9,8 @@ soil_deck_test(tillage.reduced_scene check_tillage_reduced.py)
 soil_deck_test(tillage.soil_response_geometry check_soil_response.py)
 # The decks' resolution presets (-var preset) on the bin stage of a small bin.
 soil_deck_test(tillage.presets check_presets.py)
+# Tools from STL files and rigs before any LIGGGHTS run: reading, every kind of bad tool
+# refused with its message and nothing overwritten, the bin sized from the tool.
+soil_deck_test(tillage.tool_input check_tool_input.py)
+# A millimetre binary STL tool and a symmetric two-tine rig pulled through the reduced scene.
+soil_deck_test(tillage.tools_reduced check_tillage_tools.py)
