@@ -21,6 +21,7 @@ import tempfile
 
 import decktest
 import check_tillage_reduced as reduced
+from check_tool_input import box_tine
 import run_tillage  # noqa: F401  (examples/ on the path through decktest)
 import tool_stl
 
@@ -34,18 +35,6 @@ RIG_BOUND = 3 * math.sqrt(2) / 2 * SEED_SPREAD
 DEPTH = 0.08
 SURFACE = float(reduced.REDUCED["binSoilDepth"])
 START_GAP = 0.01  # bladeStartGap, the deck's default (m)
-
-
-def knife_tine_mm():
-    """The tine's facets in mm, around the origin (1000, 500, 300) mm."""
-    profile = [(0.0, 0.0), (60.0, 0.0), (-40.0, 250.0), (-100.0, 250.0)]  # (x, z), counter-clockwise
-    at = [[(1000 + x, 500 + y, 300 + z) for x, z in profile] for y in (-20.0, 20.0)]
-    facets = [(at[0][0], at[0][1], at[0][2]), (at[0][0], at[0][2], at[0][3]),
-              (at[1][0], at[1][2], at[1][1]), (at[1][0], at[1][3], at[1][2])]
-    for i in range(4):
-        j = (i + 1) % 4
-        facets += [(at[0][i], at[1][i], at[1][j]), (at[0][i], at[1][j], at[0][j])]
-    return facets
 
 
 def check_tool_columns(result, screen, count):
@@ -64,7 +53,7 @@ def check_tool_columns(result, screen, count):
 
 def check_file_tool(workdir, cache):
     stl = os.path.join(workdir, "knife_tine_mm.stl")
-    tool_stl.write_binary(stl, knife_tine_mm(), b"knife tine, mm, written by check_tillage_tools.py")
+    tool_stl.write_binary(stl, box_tine(1.0, (1000.0, 500.0, 300.0)), b"knife tine, mm, by check_tillage_tools.py")
     out = os.path.join(workdir, "file")
     result, screen = reduced.run_case(out, cache, "--tool", stl, "--tool-units", "mm", "--depth", str(DEPTH))
     placed = tool_stl.read_stl(os.path.join(out, "tool_1.stl"))

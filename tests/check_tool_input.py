@@ -34,11 +34,12 @@ import tool_scene  # noqa: E402
 import tool_stl  # noqa: E402
 
 
-def box_tine(scale):
-    """A leaning tine 40 wide, 250 tall, its front face at 68 deg (file units: mm x scale)."""
+def box_tine(scale, origin=(0.0, 0.0, 0.0)):
+    """A leaning knife tine 40 wide, 250 tall, its front face at 68 deg, around origin (file
+    units: mm x scale)."""
     profile = [(0.0, 0.0), (60.0, 0.0), (-40.0, 250.0), (-100.0, 250.0)]  # (x, z), counter-clockwise
-    y0, y1 = -20.0, 20.0
-    at = [[(scale * x, scale * y, scale * z) for x, z in profile] for y in (y0, y1)]
+    at = [[(scale * (origin[0] + x), scale * (origin[1] + y), scale * (origin[2] + z)) for x, z in profile]
+          for y in (-20.0, 20.0)]
     facets = [(at[0][0], at[0][1], at[0][2]), (at[0][0], at[0][2], at[0][3]),
               (at[1][0], at[1][2], at[1][1]), (at[1][0], at[1][3], at[1][2])]
     for i in range(4):

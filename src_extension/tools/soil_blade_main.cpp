@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "blade_geometry.h"
+#include "command_line.h"
 
 namespace {
 
@@ -85,15 +86,9 @@ int main(int argc, char** argv) {
 
   std::string outputPath;
   for (int i = 1; i < argc; ++i) {
-    std::string flag = argv[i];
-    std::string value;
-    const std::size_t equals = flag.find('=');
-    const bool inlineValue = flag.rfind("--", 0) == 0 && equals != std::string::npos;
-    if (inlineValue) {
-      value = flag.substr(equals + 1);
-      flag.resize(equals);
-    }
-    if (flag == "--help" || flag == "-h") {
+    std::string flag = argv[i], value;
+    const bool inlineValue = soil_cli::splitInlineValue(flag, value);
+    if (soil_cli::isHelp(flag)) {
       printHelp();
       return 0;
     }

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "command_line.h"
 #include "tool_geometry.h"
 
 namespace {
@@ -54,7 +55,7 @@ double number(const std::string& flag, const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+  if (argc < 2 || soil_cli::isHelp(argv[1])) {
     printHelp(nullptr);
     return argc < 2 ? kBadUsage : 0;
   }
@@ -70,13 +71,8 @@ int main(int argc, char** argv) {
   std::string output;
   for (int i = 2; i < argc; ++i) {
     std::string flag = argv[i], value;
-    const std::size_t equals = flag.find('=');
-    const bool inlineValue = flag.rfind("--", 0) == 0 && equals != std::string::npos;
-    if (inlineValue) {
-      value = flag.substr(equals + 1);
-      flag.resize(equals);
-    }
-    if (flag == "--help" || flag == "-h") {
+    const bool inlineValue = soil_cli::splitInlineValue(flag, value);
+    if (soil_cli::isHelp(flag)) {
       printHelp(argv[1]);
       return 0;
     }
