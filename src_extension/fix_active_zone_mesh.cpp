@@ -45,7 +45,13 @@ FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
     }
     if (strcmp(arg[iarg], "mesh") == 0) {
       // The IDs up to the next keyword: several meshes are the tools of a rig.
+      const size_t given = meshIds.size();
       while (iarg + 1 < narg && !isKeyword(arg[iarg + 1])) meshIds.push_back(arg[++iarg]);
+      if (meshIds.size() == given) {
+        snprintf(message, sizeof(message),
+                 "Illegal fix active_zone/mesh command: keyword 'mesh' without a mesh ID (%s)", kUsage);
+        error->all(FLERR, message);
+      }
       --iarg;
     } else if (strcmp(arg[iarg], "distance") == 0) {
       if (!soilargs::readNumber(arg[iarg + 1], activationDistance) || !(activationDistance > 0.0)) {

@@ -2,7 +2,8 @@
 """fix active_zone/mesh with several meshes (tests/decks/active_zone_meshes.in):
 the distance is measured to the nearest mesh's bounding box, so a particle
 above each of two tools 1 m apart stays active and one half-way between them,
-0.45 m from both (L = 0.2 m), is frozen; the start line names both meshes.
+0.45 m from both (L = 0.2 m), is frozen; the start line names both meshes;
+'mesh' without an ID is refused.
 On 1 and 2 ranks (with 2, each rank owns one tool's triangle). Tools from the
 environment: SOIL_LAUNCHER."""
 import re
@@ -25,6 +26,9 @@ def test():
                          "%d rank(s): only the particle half-way between the tools (x = 0.55 m) is frozen: %s"
                          % (ranks, frozen.group(0) if frozen else "no 'frozen:' line"))
         decktest.cleanup(workdir)
+    decktest.run("active_zone_meshes.in", {"meshes": "mesh distance 0.2"},
+                 expect_error="keyword 'mesh' without a mesh ID")
+    print("ok: 'mesh' followed by another keyword is refused: keyword 'mesh' without a mesh ID")
 
 
 if __name__ == "__main__":
