@@ -197,11 +197,41 @@ def check_bin_size(workdir):
                                                              " x ".join("%.2f" % bin_size[n] for n in paper)))
 
 
+def check_tool_results():
+    """Per-tool steady statistics and references on a made-up series: a library blade and a chisel."""
+    given, classes = run_tillage.case_inputs("coarse", {}, 1, False)
+    tools, _, _ = sized(None, [tool_scene.ToolRequest("blade", y=-0.2), tool_scene.ToolRequest("chisel", y=0.2)])
+    x = [-0.01 + 0.01 * k for k in range(60)]
+    series = {"blade_x_m": x}
+    for k in (1, 2):
+        for column, _ in tool_scene.TOOL_COLUMNS:
+            series["tool%d_%s" % (k, column)] = [100.0 * k + (xi if column == "draught_N" else 1.0) for xi in x]
+    uee = soil_tools.find_tool("uee")
+    results = tool_scene.tool_results(tools, series, 0.3, lambda w, r, d: run_tillage.uee_draughts(
+        uee, classes, dict(given, bladeWidth=str(w), bladeRakeAngle=str(r), bladeDepth=str(d))))
+    steady = [xi for xi in x if xi >= 0.3 - 1e-9]
+    mean = sum(steady) / len(steady)
+    std = math.sqrt(sum((v - mean) ** 2 for v in steady) / len(steady))
+    paper = run_tillage.uee_draughts(uee, classes, dict(given, bladeDepth="0.15"))
+    lines = tool_scene.summary_lines(results)
+    decktest.require(abs(results[1]["draught_mean_N"] - 200 - mean) < 1e-9 and
+                     abs(results[0]["draught_std_N"] - std) < 1e-9 and results[0]["steady_samples"] == len(steady) and
+                     results[0]["uee_draught_N"] == paper and results[1]["uee_draught_N"] == tool_scene.NO_REFERENCE,
+                     "per-tool steady means and std over the window (%d samples), the library blade's UEE that of "
+                     "the deck's blade (narrow %.1f N), the chisel 'no closed-form reference'"
+                     % (len(steady), paper["narrow"]))
+    decktest.require(lines[0].startswith("tool 1: draught") and "UEE narrow %.1f N" % paper["narrow"] in lines[0] and
+                     lines[1].startswith("tool 2: draught") and lines[1].endswith(tool_scene.NO_REFERENCE) and
+                     lines[2].startswith("rig: draught %.1f N in total over 2 tools" % (300 + 2 * mean)),
+                     "summary lines: %s" % " | ".join(line[:60] for line in lines))
+
+
 def test():
     workdir = tempfile.mkdtemp(prefix="soil-tool-input-")
     check_reading(workdir)
     check_refusals(workdir)
     check_bin_size(workdir)
+    check_tool_results()
     decktest.cleanup(workdir)
 
 
