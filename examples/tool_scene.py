@@ -177,6 +177,22 @@ def below_surface(facets, surface):
     return points
 
 
+def area_below(facet, surface):
+    """Area of the part of a facet at or below z = surface (the triangle clipped by that plane)."""
+    polygon = []
+    for i in range(3):
+        a, b = facet[i], facet[(i + 1) % 3]
+        if a[2] <= surface:
+            polygon.append(a)
+        if (a[2] - surface) * (b[2] - surface) < 0:
+            t = (surface - a[2]) / (b[2] - a[2])
+            polygon.append(tuple(p + t * (q - p) for p, q in zip(a, b)))
+    area = 0.0
+    for k in range(1, len(polygon) - 1):
+        area += tool_stl.norm(tool_stl.cross(tool_stl.sub(polygon[k], polygon[0]), tool_stl.sub(polygon[k + 1], polygon[0])))
+    return 0.5 * area
+
+
 def effective_rake(facets, surface):
     """Rake (deg, from the horizontal) of the mean outward normal of the faces that
     look ahead and up below the surface (those that lift the soil), each weighted by
@@ -184,8 +200,9 @@ def effective_rake(facets, surface):
     reach only."""
     nx = nz = 0.0
     for facet in facets:
-        normal, area = tool_stl.facet_normal_area(facet)
-        if normal[0] > 0 and normal[2] >= 0 and sum(v[2] for v in facet) / 3.0 < surface:
+        normal, _ = tool_stl.facet_normal_area(facet)
+        if normal[0] > 0 and normal[2] >= 0:
+            area = area_below(facet, surface)
             nx += area * normal[0] * normal[0]
             nz += area * normal[0] * normal[2]
     if nx == 0.0:

@@ -8,11 +8,13 @@ single tine (draught per tine against spacing), and a sweep.
 
 Each case is examples/run_tillage.py's run_case() with --tool or a rig; a case
 whose result.json is there already is read back, not run again. Writes
-tool_study.csv and the PNGs into --figures (default examples/tools)."""
+tool_study.csv, tool_study.png (draught against depth and spacing) and the
+sweep's force history and heave map into --figures (default examples/tools)."""
 import argparse
 import csv
 import json
 import os
+import shutil
 import sys
 
 import run_tillage
@@ -20,36 +22,34 @@ import soil_tools
 import tool_scene
 
 EXAMPLES_DIR = os.path.dirname(os.path.abspath(__file__))
-# One bin for the depths (sized by the deepest tine) and one for the spacings and the sweep
-# (sized by the widest rig and by the sweep, whose sizes run_tillage.py gives for them).
-DEPTH_BIN = {"binLength": "0.84", "binWidth": "0.72", "binSoilDepth": "0.24"}
-SPACING_BIN = {"binLength": "0.76", "binWidth": "0.82", "binSoilDepth": "0.19"}
-DEPTHS = (0.08, 0.115, 0.15)          # chisel tine, m
-SPACING_DEPTH = 0.1                   # m
+# One bin for every case, the size run_tillage.py gives the widest rig (0.3 m apart at 0.1 m)
+# and the deepest tine (0.15 m) (0.76 x 0.82 x 0.19 m and 0.84 x 0.72 x 0.24 m), at the quick
+# preset's resolution (d = 0.027 m; examples/ACCURACY.md): trends, not converged draughts.
+BIN = {"binLength": "0.84", "binWidth": "0.82", "binSoilDepth": "0.24", "preset": "quick"}
+DEPTHS = (0.1, 0.125, 0.15)           # chisel tine, m
+SPACING_DEPTH = 0.1                   # m; the single tine at this depth is the first depth's case
 SPACINGS = (0.1, 0.2, 0.3)            # centre to centre, m
 SWEEP_DEPTH = 0.1                     # m
 
 
 def cases():
-    """(name, bin inputs, tool requests)."""
-    chisel = tool_scene.ToolRequest
-    found = [("chisel_depth_%g" % d, DEPTH_BIN, [chisel("chisel", depth=d)]) for d in DEPTHS]
-    found.append(("chisel_single_%g" % SPACING_DEPTH, SPACING_BIN, [chisel("chisel", depth=SPACING_DEPTH)]))
-    found += [("chisel_pair_%g" % s, SPACING_BIN, [chisel("chisel", y=-s / 2, depth=SPACING_DEPTH),
-                                                     chisel("chisel", y=s / 2, depth=SPACING_DEPTH)])
-              for s in SPACINGS]
-    found.append(("sweep_%g" % SWEEP_DEPTH, SPACING_BIN, [chisel("sweep", depth=SWEEP_DEPTH)]))
+    """(name, tool requests)."""
+    tool = tool_scene.ToolRequest
+    found = [("chisel_depth_%g" % d, [tool("chisel", depth=d)]) for d in DEPTHS]
+    found += [("chisel_pair_%g" % s, [tool("chisel", y=-s / 2, depth=SPACING_DEPTH),
+                                      tool("chisel", y=s / 2, depth=SPACING_DEPTH)]) for s in SPACINGS]
+    found.append(("sweep_%g" % SWEEP_DEPTH, [tool("sweep", depth=SWEEP_DEPTH)]))
     return found
 
 
 def run_all(output_dir, ranks):
     results = {}
-    for name, bin_inputs, requests in cases():
+    for name, requests in cases():
         case_dir = os.path.join(output_dir, name)
         path = os.path.join(case_dir, "result.json")
         if not os.path.exists(path):
             print("%s: running" % name, flush=True)
-            result = run_tillage.run_case("coarse", dict(bin_inputs), ranks, output_dir=case_dir,
+            result = run_tillage.run_case("coarse", dict(BIN), ranks, output_dir=case_dir,
                                           cache_dir=os.path.join(output_dir, "bins"), tools=requests,
                                           report=lambda line: None)
             print(run_tillage.summary(result), flush=True)
@@ -78,16 +78,17 @@ def plot(results, figures):
     import matplotlib.pyplot as plt
     figure, (depth_axes, spacing_axes) = plt.subplots(1, 2, figsize=(11, 4.3))
     tines = [results["chisel_depth_%g" % d]["tools"][0] for d in DEPTHS]
-    for key, label, colour in (("draught", "draught", "tab:blue"), ("vertical", "vertical (down)", "tab:orange")):
+    for key, label, colour in (("draught", "draught (bars: std of its 0.005 s samples)", "tab:blue"),
+                               ("vertical", "vertical (down)", "tab:orange")):
         depth_axes.errorbar(DEPTHS, [t["%s_mean_N" % key] for t in tines],
                             yerr=[t["draught_std_N"] for t in tines] if key == "draught" else None,
                             marker="o", color=colour, capsize=3, label=label)
     depth_axes.set_xlabel("working depth of the point (m)")
     depth_axes.set_ylabel("steady force on the tine (N)")
-    depth_axes.set_title("chisel tine (w 0.05 m, point 25 deg), coarse soil")
+    depth_axes.set_title("chisel tine (w 0.05 m, point 25 deg), coarse soil, preset quick")
     depth_axes.grid(alpha=0.3)
     depth_axes.legend(fontsize=8)
-    single = results["chisel_single_%g" % SPACING_DEPTH]["tools"][0]["draught_mean_N"]
+    single = results["chisel_depth_%g" % SPACING_DEPTH]["tools"][0]["draught_mean_N"]
     for k, marker in ((0, "<"), (1, ">")):
         spacing_axes.plot(SPACINGS, [results["chisel_pair_%g" % s]["tools"][k]["draught_mean_N"] for s in SPACINGS],
                           marker=marker, linestyle="none", label="tine %d of the pair" % (k + 1))
@@ -118,6 +119,10 @@ def main(argv=None):
         writer.writeheader()
         writer.writerows(table)
     plot(results, args.figures)
+    sweep = results["sweep_%g" % SWEEP_DEPTH]
+    for name in ("plot_png", "heave_map_png"):
+        if name in sweep:
+            shutil.copy(sweep[name], os.path.join(args.figures, "sweep_" + os.path.basename(sweep[name])))
     return 0
 
 

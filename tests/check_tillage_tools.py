@@ -30,7 +30,7 @@ import tool_stl
 # sample std of SEED_SPREAD of its mean (examples/README.md, "Tools and rigs"). The two tools
 # of one rig are two such draughts: their difference has a std of sqrt(2) x SEED_SPREAD, half of
 # it (each one from their mean) sqrt(2)/2 x: three of those.
-SEED_SPREAD = 0.10
+SEED_SPREAD = 0.03
 RIG_BOUND = 3 * math.sqrt(2) / 2 * SEED_SPREAD
 DEPTH = 0.08
 SURFACE = float(reduced.REDUCED["binSoilDepth"])
