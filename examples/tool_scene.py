@@ -163,22 +163,8 @@ def lowest_point(facets):
     return tuple(0.5 * (min(v[d] for v in bottom) + max(v[d] for v in bottom)) for d in range(2)) + (low,)
 
 
-def below_surface(facets, surface):
-    """Points of the facets at or below z = surface, with the edges' crossings."""
-    points = []
-    for facet in facets:
-        for i in range(3):
-            a, b = facet[i], facet[(i + 1) % 3]
-            if a[2] <= surface:
-                points.append(a)
-            if (a[2] - surface) * (b[2] - surface) < 0:
-                t = (surface - a[2]) / (b[2] - a[2])
-                points.append(tuple(p + t * (q - p) for p, q in zip(a, b)))
-    return points
-
-
-def area_below(facet, surface):
-    """Area of the part of a facet at or below z = surface (the triangle clipped by that plane)."""
+def clipped_below(facet, surface):
+    """The part of a facet at or below z = surface: a polygon (its corners in order)."""
     polygon = []
     for i in range(3):
         a, b = facet[i], facet[(i + 1) % 3]
@@ -187,10 +173,20 @@ def area_below(facet, surface):
         if (a[2] - surface) * (b[2] - surface) < 0:
             t = (surface - a[2]) / (b[2] - a[2])
             polygon.append(tuple(p + t * (q - p) for p, q in zip(a, b)))
-    area = 0.0
-    for k in range(1, len(polygon) - 1):
-        area += tool_stl.norm(tool_stl.cross(tool_stl.sub(polygon[k], polygon[0]), tool_stl.sub(polygon[k + 1], polygon[0])))
-    return 0.5 * area
+    return polygon
+
+
+def below_surface(facets, surface):
+    """Points of the facets at or below z = surface, with the edges' crossings."""
+    return [point for facet in facets for point in clipped_below(facet, surface)]
+
+
+def area_below(facet, surface):
+    """Area of the part of a facet at or below z = surface."""
+    polygon = clipped_below(facet, surface)
+    return 0.5 * sum(tool_stl.norm(tool_stl.cross(tool_stl.sub(polygon[k], polygon[0]),
+                                                  tool_stl.sub(polygon[k + 1], polygon[0])))
+                     for k in range(1, len(polygon) - 1))
 
 
 def effective_rake(facets, surface):
