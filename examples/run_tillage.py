@@ -6,6 +6,8 @@ beside the Universal Earthmoving Equation's, for the coarse or the fine soil.
     python3 examples/run_tillage.py --soil coarse [--ranks 2] [--var NAME VALUE ...]
         [--launcher PATH] [--blade PATH] [--uee PATH] [--output-dir DIR]
         [--cache-dir DIR] [--reduced] [--bin-ranks N] [--scene narrow|wide-slice] [--resume]
+        [--tool FILE.stl|SHAPE [--tool-units m|mm|in] [--depth D] [--tool-y Y]
+         [--tool-reference X Y Z] [--tool-param NAME VALUE ...] | --rig FILE.toml]
 
 The deck's inputs, their units and defaults are read from the decks themselves
 (examples/<soil>_soil/soil.in and examples/common/*_inputs.in, soil_properties.in,
@@ -34,6 +36,7 @@ import time
 
 import cut_resume
 import soil_tools
+import tool_scene
 import wide_slice
 from soil_tools import SoilError
 
@@ -48,7 +51,7 @@ SOIL_INPUT_FILES = ("preset.in", "soil_properties.in")
 BIN_INPUT_FILES = ("bin_inputs.in",)
 BLADE_INPUT_FILES = ("blade_inputs.in", "tillage.in")
 # Set by this driver, not by --var.
-DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade", "soilUee", "resumeStep")
+DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade", "soilUee", "resumeStep", "toolMode")
 # Deck files a cached bin was built by: editing one invalidates the cache.
 BIN_DECK_FILES = ("preset.in", "soil_properties.in", "strength_rule.in", "bin_inputs.in", "bin.in",
                   "settle.in", "soil_model.in", "time_step.in", "bonding.in", "tillage.in")
@@ -264,7 +267,7 @@ def uee_draughts(uee, classes, variables):
     return uee_column(uee_solutions(uee, classes, variables), "F_N")
 
 
-def soil_response(result, classes, variables, solutions, output_dir):
+def soil_response(result, classes, variables, solutions, output_dir, tools=None):
     """Furrow, heave, throw and rupture distance of the cut (examples/soil_response.py)
     from its start and end snapshots; adds their figures and files to result. A cut
     too short to leave a furrow behind the blade gets {"not_measured": why}: the
@@ -282,13 +285,18 @@ def soil_response(result, classes, variables, solutions, output_dir):
 
     def built(name):  # the bin's own value: a preset may have set it
         return float(soil_tools.last_match(state_lines, re.compile(BUILT_LINE % name), name, state).group(1))
+    geometry = tool_scene.response_geometry(tools, value("binSoilDepth")) if tools else {}
+    if isinstance(geometry, str):
+        result["soil_response"] = {"not_measured": geometry}
+        return
     scene = response.Scene(
         bin_length=value("binLength"), bin_width=value("binWidth"), soil_depth=value("binSoilDepth"),
         diameter=built("particleDiameter"), largest_diameter=built("largestDiameter"),
-        blade_width=value("bladeWidth"), blade_depth=value("bladeDepth"), rake_deg=value("bladeRakeAngle"),
+        blade_width=geometry.get("width", value("bladeWidth")), blade_depth=value("bladeDepth"),
+        rake_deg=geometry.get("rake_deg", value("bladeRakeAngle")),
         thickness=value("bladeThickness"), clearance=value("bladeClearance"), blade_speed=value("bladeSpeed"),
         edge_x=value("cutLength"), packing=built("corePacking"), start_edge_x=-value("bladeStartGap"),
-        steady_start_x=value("steadyStartDistance"))
+        steady_start_x=value("steadyStartDistance"), tool_outline=geometry.get("outline"))
     betas = {model: None if isinstance(beta, str) else beta
              for model, beta in uee_column(solutions, "beta_N_gamma_deg").items()}
     dump = os.path.join(output_dir, "soil_positions.dump")
@@ -420,7 +428,7 @@ def cut_summary(lines, log_path, steady=None):
 
 def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
              output_dir=None, cache_dir=None, reduced=False, report=print, bin_ranks=None, scene="narrow",
-             resume=False):
+             resume=False, tools=None):
     """Runs one tillage case and returns a dict of results: the steady draught
     (draught_mean_N, draught_std_N, its window and sample count), vertical
     mean, bulk density, particle counts, UEE draughts, wall times, file paths.
@@ -428,7 +436,7 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
     tool; 1: a run failed). bin_ranks: the ranks that settle and bond the bin (default
     `ranks`), so that cuts on different numbers of ranks can start from one bin. scene: narrow,
     or wide-slice (examples/wide_slice.py). resume: continue the interrupted cut in output_dir
-    (cut_resume.py)."""
+    (cut_resume.py). tools: tool_scene.ToolRequest list (--tool, --rig) pulled instead of the blade."""
     given, classes = case_inputs(soil, variables, ranks, reduced)
     given = wide_slice.scene_variables(scene, given, variables or {}, reduced)
     bin_ranks = ranks if bin_ranks is None else bin_ranks
@@ -437,16 +445,24 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
     launcher = soil_tools.find_tool("launcher", launcher)
     blade = soil_tools.find_tool("blade", blade)
     uee = soil_tools.find_tool("uee", uee)
+    if tools:  # checked and placed before anything is written
+        tools, tool_variables = tool_scene.prepare(
+            tools, variables or {}, given, lambda name: effective_value(classes, given, name),
+            lambda name: soil_file(soil, name), soil_tools.find_tool("tool"), uee)
+        given.update(tool_variables)
     soil_tools.mpirun(ranks)  # mpirun is there
     output_dir = case_output_dir(output_dir, soil, reduced, scene)
     identity = {"soil": soil, "reduced": reduced, "scene": scene, "variables": given, "ranks": int(ranks),
-                "bin_ranks": int(bin_ranks), "build": soil_tools.build_digest(launcher)}
+                "bin_ranks": int(bin_ranks), "build": soil_tools.build_digest(launcher),
+                "tools": [repr(tool.request) for tool in tools or []]}
     resume_step = cut_resume.prepare_resume(output_dir, identity) if resume else 0
     if not resume:
         fresh_output_dir(output_dir)
+    if tools:
+        tool_scene.write_includes(tools, output_dir)
     cache_dir = os.path.abspath(cache_dir or os.environ.get("SOIL_BIN_CACHE") or
                                 os.path.join(EXAMPLES_DIR, "output", "bins"))
-    deck_variables = dict(given, soilBlade=blade, soilUee=uee)
+    deck_variables = dict(given, soilBlade=blade, soilUee=uee, toolMode="tools" if tools else "blade")
 
     started = time.time()
     bin_dir = cached_bin(soil, classes, deck_variables, bin_ranks, launcher, cache_dir,
@@ -464,7 +480,8 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
 
     with open(os.path.join(bin_dir, "bin.log")) as handle:
         bin_lines = handle.read().splitlines()
-    solutions = uee_solutions(uee, classes, given)
+    solutions = uee_solutions(uee, classes, given) if not tools else {
+        model: tool_scene.NO_REFERENCE for model in ("narrow", "wide")}
     steady = None
     if resume:  # the deck's statistics cover the resumed part only
         cut_resume.join_resumed_rows(output_dir)
@@ -481,8 +498,14 @@ def run_case(soil, variables=None, ranks=2, launcher=None, blade=None, uee=None,
         "broken_bonds_csv": os.path.join(output_dir, "broken.csv"),
         "plot_png": os.path.join(output_dir, "force_history.png"),
     })
-    plot_forces(read_series(result["series_csv"]), result, result["plot_png"])
-    soil_response(result, classes, given, solutions, output_dir)
+    series = read_series(result["series_csv"])
+    if tools:
+        result["tools"] = tool_scene.tool_results(
+            tools, series, result["steady_window_m"][0],
+            lambda width, rake, depth: uee_draughts(uee, classes, dict(
+                given, bladeWidth=str(width), bladeRakeAngle=str(rake), bladeDepth=str(depth))))
+    plot_forces(series, result, result["plot_png"])
+    soil_response(result, classes, given, solutions, output_dir, tools)
     if float(effective_value(classes, given, "vtk")) == 1:
         write_broken_bond_vtk(result["broken_bonds_csv"], os.path.join(output_dir, "vtk", "broken_bonds.vtk"))
     with open(os.path.join(output_dir, "result.json"), "w") as handle:
@@ -537,9 +560,10 @@ def summary(result):
         "DEM steady draught  %8.1f N  (std %.1f N over %d samples of %g s, blade edge %.3g-%.3g m; vertical %.1f N)"
         % (mean, result["draught_std_N"], result["steady_samples"], result["output_interval_s"], start, end,
            result["vertical_mean_N"]),
+    ] + (tool_scene.summary_lines(result["tools"]) if "tools" in result else [
         uee_line("narrow", "McKyes & Ali side crescents", uee["narrow"], mean),
         uee_line("wide", "2-D wedge", uee["wide"], mean),
-    ] + soil_response_lines(result["soil_response"]) + [
+    ]) + soil_response_lines(result["soil_response"]) + [
         "wall time: bin %s, cut %s; files: %s, %s" % (format_duration(result["bin_wall_s"]),
                                                      format_duration(result["cut_wall_s"]),
                                                      result["series_csv"], result["plot_png"]),
@@ -574,10 +598,11 @@ def main(argv=None):
     parser.add_argument("--resume", action="store_true",
                         help="continue the killed cut in the output folder from its newest restart file "
                              "(the same arguments as the cut's)")
+    tool_scene.add_arguments(parser)
     args = parser.parse_args(argv)
     result = run_case(args.soil, dict(args.var), args.ranks, args.launcher, args.blade, args.uee,
                       args.output_dir, args.cache_dir, args.reduced, bin_ranks=args.bin_ranks, scene=args.scene,
-                      resume=args.resume)
+                      resume=args.resume, tools=tool_scene.from_arguments(args))
     print(summary(result))
     return 0
 

@@ -26,12 +26,20 @@ using namespace FixConst;
 
 namespace {
 const char *const kUsage =
-    "usage: fix ID active-group active_zone/mesh mesh MESH-ID distance L frozen_group GROUP-ID "
+    "usage: fix ID active-group active_zone/mesh mesh MESH-ID [MESH-ID ...] distance L frozen_group GROUP-ID "
     "[rest_speed V rest_acceleration A rest_time T wake_speed U wake_distance Lw every N]";
+bool isKeyword(const char *word)
+{
+  const char *const keywords[] = {"mesh", "distance", "frozen_group", "rest_speed", "rest_acceleration",
+                                  "rest_time", "wake_speed", "wake_distance", "every"};
+  for (size_t k = 0; k < sizeof(keywords) / sizeof(keywords[0]); k++)
+    if (strcmp(word, keywords[k]) == 0) return true;
+  return false;
+}
 }
 
 FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
-  : Fix(lmp, narg, arg), activationDistance(-1.0), frozenBit(0), meshFix(NULL),
+  : Fix(lmp, narg, arg), activationDistance(-1.0), frozenBit(0),
     frozeOnce(false), centresGathered(false), frozenAtStart(0), activated(0.0), refrozen(0.0), refreezing(false),
     restSpeed(-1.0), restAcceleration(-1.0), restTime(-1.0), wakeSpeed(-1.0), wakeDistance(-1.0), checkEvery(0), restStepsNeeded(1),
     restSteps(NULL), frozenAt(NULL), forceSum(NULL)
@@ -46,7 +54,15 @@ FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
       error->all(FLERR, message);
     }
     if (strcmp(arg[iarg], "mesh") == 0) {
-      meshId = arg[iarg + 1];
+      // The IDs up to the next keyword: several meshes are the tools of a rig.
+      const size_t given = meshIds.size();
+      while (iarg + 1 < narg && !isKeyword(arg[iarg + 1])) meshIds.push_back(arg[++iarg]);
+      if (meshIds.size() == given) {
+        snprintf(message, sizeof(message),
+                 "Illegal fix active_zone/mesh command: keyword 'mesh' without a mesh ID (%s)", kUsage);
+        error->all(FLERR, message);
+      }
+      --iarg;
     } else if (strcmp(arg[iarg], "distance") == 0) {
       if (!soilargs::readNumber(arg[iarg + 1], activationDistance) || !(activationDistance > 0.0)) {
         snprintf(message, sizeof(message),
@@ -61,7 +77,7 @@ FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
       readRestKeyword(arg[iarg], arg[iarg + 1]);
     }
   }
-  const char *missing = meshId.empty() ? "mesh" : activationDistance < 0.0 ? "distance"
+  const char *missing = meshIds.empty() ? "mesh" : activationDistance < 0.0 ? "distance"
                         : !frozenName ? "frozen_group" : NULL;
   if (missing) {
     snprintf(message, sizeof(message),
@@ -97,7 +113,7 @@ FixActiveZoneMesh::FixActiveZoneMesh(LAMMPS *lmp, int narg, char **arg)
   }
   frozenBit = group->bitmask[frozenGroup];
 
-  findMesh();
+  for (size_t m = 0; m < meshIds.size(); m++) findMesh(meshIds[m]);
   force_reneighbor = 1;
   next_reneighbor = -1;
   vector_flag = 1;
@@ -167,15 +183,15 @@ int FixActiveZoneMesh::setmask()
   return PRE_EXCHANGE | POST_INTEGRATE | (refreezing ? POST_FORCE : 0);
 }
 
-FixMeshSurface *FixActiveZoneMesh::findMesh() const
+FixMeshSurface *FixActiveZoneMesh::findMesh(const std::string &id) const
 {
   FixMeshSurface *mesh =
-      dynamic_cast<FixMeshSurface *>(modify->find_fix_id(meshId.c_str()));
+      dynamic_cast<FixMeshSurface *>(modify->find_fix_id(id.c_str()));
   if (!mesh) {
     char message[512];
     snprintf(message, sizeof(message),
              "fix active_zone/mesh: mesh '%s' is not the ID of a fix mesh/surface (the tool)",
-             meshId.c_str());
+             id.c_str());
     error->all(FLERR, message);
   }
   return mesh;
@@ -183,8 +199,9 @@ FixMeshSurface *FixActiveZoneMesh::findMesh() const
 
 void FixActiveZoneMesh::init()
 {
-  // Looked up every run: the mesh fix may have been replaced in between.
-  meshFix = findMesh();
+  // Looked up every run: a mesh fix may have been replaced in between.
+  meshFixes.clear();
+  for (size_t m = 0; m < meshIds.size(); m++) meshFixes.push_back(findMesh(meshIds[m]));
   if (!refreezing) return;
   if (!atom->radius || !atom->rmass || !atom->omega)
     error->all(FLERR, "fix active_zone/mesh: rest_speed, rest_acceleration and rest_time need "
@@ -192,40 +209,45 @@ void FixActiveZoneMesh::init()
   restStepsNeeded = std::max(1, static_cast<int>(std::ceil(restTime / update->dt)));
 }
 
-void FixActiveZoneMesh::toolBounds(double *lo, double *hi) const
+void FixActiveZoneMesh::toolBounds(std::vector<double> &boxes) const
 {
   // Of this step's nodes, over every rank's own triangles. (The mesh's own
   // global box takes in the origin when a rank owns no triangle.)
-  TriMesh *mesh = meshFix->triMesh();
-  double extent[6];  // -lo, hi: one maximum reduction for both
-  for (int d = 0; d < 6; d++) extent[d] = -std::numeric_limits<double>::max();
-  const int triangles = mesh->sizeLocal();
-  for (int t = 0; t < triangles; t++)
-    for (int n = 0; n < 3; n++) {
-      double node[3];
-      mesh->node(t, n, node);
-      for (int d = 0; d < 3; d++) {
-        extent[d] = std::max(extent[d], -node[d]);
-        extent[3 + d] = std::max(extent[3 + d], node[d]);
+  const size_t meshes = meshFixes.size();
+  std::vector<double> extent(6 * meshes, -std::numeric_limits<double>::max());  // -lo, hi of each
+  for (size_t m = 0; m < meshes; m++) {
+    TriMesh *mesh = meshFixes[m]->triMesh();
+    double *e = &extent[6 * m];
+    const int triangles = mesh->sizeLocal();
+    for (int t = 0; t < triangles; t++)
+      for (int n = 0; n < 3; n++) {
+        double node[3];
+        mesh->node(t, n, node);
+        for (int d = 0; d < 3; d++) {
+          e[d] = std::max(e[d], -node[d]);
+          e[3 + d] = std::max(e[3 + d], node[d]);
+        }
       }
-    }
-  double global[6];
-  MPI_Allreduce(extent, global, 6, MPI_DOUBLE, MPI_MAX, world);
-  for (int d = 0; d < 3; d++) {
-    lo[d] = -global[d];
-    hi[d] = global[3 + d];
   }
+  boxes.resize(6 * meshes);
+  MPI_Allreduce(&extent[0], &boxes[0], static_cast<int>(6 * meshes), MPI_DOUBLE, MPI_MAX, world);
+  for (size_t k = 0; k < 6 * meshes; k += 6)
+    for (int d = 0; d < 3; d++) boxes[k + d] = -boxes[k + d];
 }
 
-bool FixActiveZoneMesh::withinReach(const double *lo, const double *hi, const double *x,
+bool FixActiveZoneMesh::withinReach(const std::vector<double> &boxes, const double *x,
                                     double distance) const
 {
-  double distanceSq = 0.0;
-  for (int d = 0; d < 3; d++) {
-    const double outside = x[d] < lo[d] ? lo[d] - x[d] : x[d] > hi[d] ? x[d] - hi[d] : 0.0;
-    distanceSq += outside * outside;
+  for (size_t k = 0; k < boxes.size(); k += 6) {
+    const double *lo = &boxes[k], *hi = &boxes[k + 3];
+    double distanceSq = 0.0;
+    for (int d = 0; d < 3; d++) {
+      const double outside = x[d] < lo[d] ? lo[d] - x[d] : x[d] > hi[d] ? x[d] - hi[d] : 0.0;
+      distanceSq += outside * outside;
+    }
+    if (distanceSq < distance * distance) return true;
   }
-  return distanceSq < distance * distance;
+  return false;
 }
 
 // Appends the centres of this rank's newly frozen atoms, and every other rank's, to the set all
@@ -272,8 +294,8 @@ void FixActiveZoneMesh::setup_pre_exchange()
   // Continued from a restart file (frozeOnce restored): the zone is in the masks and the atoms'
   // rest state already; only the centres are gathered again.
   const bool setZone = !frozeOnce;
-  double lo[3], hi[3];
-  toolBounds(lo, hi);
+  std::vector<double> boxes;
+  toolBounds(boxes);
   const int *mask = atom->mask;
   double **x = atom->x;
   const int nlocal = atom->nlocal;
@@ -281,7 +303,7 @@ void FixActiveZoneMesh::setup_pre_exchange()
   for (int i = 0; i < nlocal; i++) {
     if (setZone) {
       set_arrays(i);
-      if ((mask[i] & groupbit) && !withinReach(lo, hi, x[i], activationDistance)) freeze(i);
+      if ((mask[i] & groupbit) && !withinReach(boxes, x[i], activationDistance)) freeze(i);
     }
     // Also the atoms a restart file left in frozen_group.
     if (mask[i] & frozenBit) local.insert(local.end(), x[i], x[i] + 3);
@@ -315,10 +337,13 @@ void FixActiveZoneMesh::restart(char *buffer)
 
 void FixActiveZoneMesh::printSettings() const
 {
+  std::string meshes;
+  for (size_t m = 0; m < meshIds.size(); m++) meshes += (m ? " " : "") + meshIds[m];
+  const char *meshId = meshes.c_str();
   char message[1024];
   int length = snprintf(message, sizeof(message),
                         "active zone: %zu particles frozen beyond %g m of mesh %s\n", frozenAtStart,
-                        activationDistance, meshId.c_str());
+                        activationDistance, meshId);
   if (refreezing)
     // The bond bound: the contact points of two resting spheres move at most
     // sqrt(1 + 5/2) V each (Cauchy-Schwarz on v^2 + (2/5) r^2 w^2 <= V^2).
@@ -330,7 +355,7 @@ void FixActiveZoneMesh::printSettings() const
              "checked every %ld steps\n",
              restTime, restStepsNeeded, restSpeed, restAcceleration,
              2.0 * std::sqrt(3.5) * restSpeed * restTime, activationDistance + neighbor->skin,
-             meshId.c_str(), wakeDistance, wakeSpeed, checkEvery);
+             meshId, wakeDistance, wakeSpeed, checkEvery);
   if (screen) fputs(message, screen);
   if (logfile) fputs(message, logfile);
 }
@@ -340,12 +365,12 @@ void FixActiveZoneMesh::post_integrate()
   int *mask = atom->mask;
   // Every rank holds the centres of all frozen particles, which do not move,
   // and the same box of the mesh: all decide alike.
-  double lo[3], hi[3];
-  toolBounds(lo, hi);
+  std::vector<double> boxes;
+  toolBounds(boxes);
   const size_t entries = frozenCentres.size();
   bool reached = false;
   for (size_t k = 0; k < entries && !reached; k += 3)
-    reached = withinReach(lo, hi, &frozenCentres[k], activationDistance);
+    reached = withinReach(boxes, &frozenCentres[k], activationDistance);
   bool changed = false;
   if (reached) {
     // Once the tool reaches one, all frozen particles within a further skin
@@ -355,13 +380,13 @@ void FixActiveZoneMesh::post_integrate()
     double **x = atom->x;
     const int nlocal = atom->nlocal;
     for (int i = 0; i < nlocal; i++)
-      if ((mask[i] & frozenBit) && withinReach(lo, hi, x[i], batchDistance)) {
+      if ((mask[i] & frozenBit) && withinReach(boxes, x[i], batchDistance)) {
         mask[i] = (mask[i] & ~frozenBit) | groupbit;
         forgetRest(i);
       }
     size_t kept = 0;
     for (size_t k = 0; k < entries; k += 3) {
-      if (withinReach(lo, hi, &frozenCentres[k], batchDistance)) continue;
+      if (withinReach(boxes, &frozenCentres[k], batchDistance)) continue;
       for (int d = 0; d < 3; d++) frozenCentres[kept + d] = frozenCentres[k + d];
       kept += 3;
     }
@@ -369,7 +394,7 @@ void FixActiveZoneMesh::post_integrate()
     frozenCentres.resize(kept);
     changed = true;
   }
-  if (refreezing && update->ntimestep % checkEvery == 0) changed = refreeze(lo, hi) || changed;
+  if (refreezing && update->ntimestep % checkEvery == 0) changed = refreeze(boxes) || changed;
 
   // Rebuilt in this step (decide() follows post_integrate): the new pairs
   // and bonds are computed at once, and borders carry the new masks to the
@@ -464,7 +489,7 @@ void FixActiveZoneMesh::markNearMoving()
 // Every check: frozen soil near moving soil wakes; active soil at rest for T, farther than L +
 // skin from the tool and than Lw from moving soil, freezes. Moving soil is known from the integer
 // flags of all ranks (a maximum, independent of order), frozen centres from the shared set.
-bool FixActiveZoneMesh::refreeze(const double *lo, const double *hi)
+bool FixActiveZoneMesh::refreeze(const std::vector<double> &boxes)
 {
   MPI_Allreduce(&movingHere[0], &movingAll[0], static_cast<int>(movingHere.size()),
                 MPI_UNSIGNED_CHAR, MPI_MAX, world);
@@ -482,7 +507,7 @@ bool FixActiveZoneMesh::refreeze(const double *lo, const double *hi)
       mask[i] = (mask[i] & ~frozenBit) | groupbit;
       forgetRest(i);
     } else if ((mask[i] & groupbit) && !near && restSteps[i] >= restStepsNeeded &&
-               calm(i) && !withinReach(lo, hi, x[i], freezeDistance)) {
+               calm(i) && !withinReach(boxes, x[i], freezeDistance)) {
       freeze(i);
       local.insert(local.end(), x[i], x[i] + 3);
     }

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-or-later
 // fix active_zone/mesh: keeps the particles far from a tool frozen (not
 // integrated, their mutual pairs not computed) and activates them when the
-// tool's bounding box comes within a distance L of them. With the rest
+// bounding box of a tool's mesh (one or several: a rig) comes within a
+// distance L of them. With the rest
 // keywords it is a window that travels with the tool: soil left behind that
 // has come to rest, farther than L from the tool and Lw from moving soil, is
 // frozen again, and wakes when the tool comes within L or moving soil within Lw.
@@ -51,10 +52,12 @@ class FixActiveZoneMesh : public Fix {
   int frozenGroupBit() const { return frozenBit; }
 
  private:
-  class FixMeshSurface *findMesh() const;
+  class FixMeshSurface *findMesh(const std::string &id) const;
   void readRestKeyword(const char *keyword, const char *value);
-  void toolBounds(double *lo, double *hi) const;
-  bool withinReach(const double *lo, const double *hi, const double *x, double distance) const;
+  // lo, hi of each mesh's box: 6 values per mesh.
+  void toolBounds(std::vector<double> &boxes) const;
+  // Within `distance` of the nearest box.
+  bool withinReach(const std::vector<double> &boxes, const double *x, double distance) const;
   size_t appendFrozenCentres(const std::vector<double> &local);
   void freeze(int i);
   bool calm(int i) const;
@@ -64,12 +67,12 @@ class FixActiveZoneMesh : public Fix {
   void setUpGrid();
   int cellOf(const double *x) const;
   void markNearMoving();
-  bool refreeze(const double *lo, const double *hi);
+  bool refreeze(const std::vector<double> &boxes);
 
-  std::string meshId;
+  std::vector<std::string> meshIds;  // the tools' meshes (several: a rig)
   double activationDistance;  // L (m), from the particle centre to the tool's box
   int frozenBit;              // mask bit of frozen_group
-  class FixMeshSurface *meshFix;
+  std::vector<class FixMeshSurface *> meshFixes;
   bool frozeOnce;             // the zone is set once, in the first run (kept in restart files)
   bool centresGathered;       // frozenCentres holds the frozen particles of this process's runs
   // x, y, z of every frozen particle of all ranks, the same set on each.

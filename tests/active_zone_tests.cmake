@@ -4,3 +4,5 @@
 soil_deck_test(active_zone.reduced_scene check_active_zone.py)
 # The travelling window (rest keywords) in a small bonded cut, 2 and 4 ranks.
 soil_deck_test(active_zone.window_cut check_active_zone_window.py)
+# Several meshes (a rig): the distance to the nearest mesh box, 1 and 2 ranks.
+soil_deck_test(active_zone.several_meshes check_active_zone_meshes.py)

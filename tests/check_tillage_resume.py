@@ -163,8 +163,9 @@ def test():
 
     zone = lines_of(os.path.join(resumed, "active_zone.csv"))
     zone_steps = [int(row.split(",")[0]) for row in zone[1:]]
+    moved = zone[0].split(",").index("frozen_max_displacement_m")
     require(zone.count(zone[0]) == 1 and zone_steps == sorted(set(zone_steps)) and
-            all(float(row.split(",")[3]) == 0.0 for row in zone[1:]),
+            all(float(row.split(",")[moved]) == 0.0 for row in zone[1:]),
             "active_zone.csv: each step once, the frozen soil never moved (%d rows)" % len(zone_steps))
 
     broken = decktest.read_csv(os.path.join(resumed, "broken.csv"))

@@ -15,3 +15,8 @@ soil_deck_test(tillage.wide_slice check_tillage_wide_slice.py)
 # A reduced cut killed half way (SIGKILL to the whole job) and continued with
 # run_tillage.py --resume, against the same cut uninterrupted; the refusals.
 soil_deck_test(tillage.resume check_tillage_resume.py)
+# Tools from STL files and rigs before any LIGGGHTS run: reading, every kind of bad tool
+# refused with its message and nothing overwritten, the bin sized from the tool.
+soil_deck_test(tillage.tool_input check_tool_input.py)
+# A millimetre binary STL tool and a symmetric two-tine rig pulled through the reduced scene.
+soil_deck_test(tillage.tools_reduced check_tillage_tools.py)
