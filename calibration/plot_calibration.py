@@ -24,6 +24,22 @@ def pyplot():
     return plt
 
 
+def seed_means(rows):
+    """(K_n, mean draught over the seeds, their standard deviation; with one seed the
+    steady window's) per K_n, in order of K_n."""
+    groups = {}
+    for r in rows:
+        groups.setdefault(float(r["ballNormalStiffness_N_m"]), []).append(r)
+    points = []
+    for stiffness, members in sorted(groups.items()):
+        draughts = [float(r["draught_mean_N"]) for r in members]
+        mean = sum(draughts) / len(draughts)
+        spread = (math.sqrt(sum((d - mean) ** 2 for d in draughts) / (len(draughts) - 1)) if len(draughts) > 1
+                  else float(members[0]["draught_std_N"]))
+        points.append((stiffness, mean, spread))
+    return points
+
+
 def main(runs_csv, output):
     plt = pyplot()
     rows = soil_tools.read_csv(runs_csv)
@@ -35,13 +51,12 @@ def main(runs_csv, output):
         target = float(next(r["uee_target_N"] for r in rows if r["soil"] == soil))
         for number in sorted(set(int(r["round"]) for r in rows if r["soil"] == soil)):
             mine = [r for r in rows if r["soil"] == soil and int(r["round"]) == number]
-            points = sorted((float(r["ballNormalStiffness_N_m"]), float(r["draught_mean_N"]),
-                             float(r["draught_std_N"])) for r in mine)
+            points = seed_means(mine)
             shear = "".join(", %s %s" % (name, mine[0][column]) for name, column in (
                 ("mu", "ballFrictionCoefficient"), ("mu_r", "rollingFrictionCoefficient"),
                 ("scale", "bondStrengthScale")) if mine[0][column])
             axis.errorbar([m[0] for m in points], [m[1] for m in points], yerr=[m[2] for m in points],
-                          marker="o", capsize=3, label="DEM draught (± std), round %d%s" % (number, shear))
+                          marker="o", capsize=3, label="DEM draught (mean ± seed std), round %d%s" % (number, shear))
         axis.axhline(target, color="C3", linestyle="--", label="UEE target %.0f N" % target)
         axis.axvline(PAPER_STIFFNESS[soil], color="0.5", linestyle=":",
                      label="paper K_n %.0f N/m" % PAPER_STIFFNESS[soil])

@@ -6,11 +6,13 @@ friction angle and cohesion. The search (search_shear) is plain Python over an
 evaluate(knob, scale) callable, so that it is tested on a known response;
 ShearRuns runs and caches the direct-shear tests. Method and stopping rules:
 calibration/README.md, "Shear stage"."""
+import datetime
 import glob
 import hashlib
 import json
 import math
 import os
+import re
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -49,9 +51,29 @@ def particle_friction(classes, given):
     return float(friction)
 
 
+PRESET_LINE = re.compile(r"^variable presetDiameter_(\w+) index (\S+)$")
+
+
+def preset_diameters(soil):
+    """{preset: particle diameter (m)} of the presets the soil's presets.in gives
+    (examples/common/preset.in); the default preset is the deck's own size."""
+    with open(run_tillage.soil_file(soil, "presets.in")) as handle:
+        return {m.group(1): float(m.group(2)) for m in map(PRESET_LINE.match, (l.strip() for l in handle)) if m}
+
+
+def preset_scaling(soil, preset, default_diameter):
+    """(particle diameter, d / default size) of a preset: the springs are given at the
+    default size and scale with this ratio, the bond stiffnesses per area with its inverse."""
+    if preset == "default":
+        return default_diameter, 1.0
+    diameter = preset_diameters(soil)[preset]
+    return diameter, diameter / default_diameter
+
+
 def direct_shear_arguments(soil, variables, options):
     """The direct-shear options that give the tillage deck's soil, particles and
-    contact model (with `variables`, the deck overrides, applied)."""
+    contact model (with `variables`, the deck overrides, applied; at options.preset's
+    particle size, with its springs scaled as examples/common/preset.in scales them)."""
     given, classes = run_tillage.case_inputs(soil, variables, options.ranks, options.reduced)
 
     def text(name):
@@ -61,10 +83,11 @@ def direct_shear_arguments(soil, variables, options):
         return float(text(name))
     phi = number("soilFrictionAngle")
     friction = particle_friction(classes, given)
+    diameter, ratio = preset_scaling(soil, getattr(options, "preset", "default"), number("particleDiameter"))
     return [
         "--scene", options.shear_scene, "--specimens", str(options.shear_specimens),
         "--size-distribution", "three_sizes",
-        "--particle-diameter", repr(number("particleDiameter")),
+        "--particle-diameter", repr(diameter),
         "--particle-size-spread", repr(number("particleSizeSpread")),
         "--particle-density", repr(number("soilBulkDensity") / PACKING_GUESS),
         "--soil-cohesion", repr(number("soilCohesion")), "--soil-friction-angle", repr(phi),
@@ -73,11 +96,11 @@ def direct_shear_arguments(soil, variables, options):
         "--strength-scatter-cov", repr(number("bondStrengthScatterCov")),
         "--strength-weibull-modulus", repr(number("bondStrengthWeibullModulus")),
         "--strength-scatter-seed", str(int(number("bondStrengthScatterSeed"))),
-        "--ball-normal-stiffness", repr(number("ballNormalStiffness")),
+        "--ball-normal-stiffness", repr(number("ballNormalStiffness") * ratio),
         "--ball-stiffness-ratio", repr(number("ballStiffnessRatio")),
         "--particle-friction", repr(friction),
-        "--bond-stiffness", repr(number("bondNormalStiffness")),
-        "--bond-shear-stiffness", repr(number("bondShearStiffness")),
+        "--bond-stiffness", repr(number("bondNormalStiffness") / ratio),
+        "--bond-shear-stiffness", repr(number("bondShearStiffness") / ratio),
         "--bond-radius-multiplier", repr(number("bondRadiusMultiplier")),
         "--bond-gap", repr(number("bondGap")),
         "--bond-bending", text("bondBending"), "--bond-twisting", text("bondTwisting"),
@@ -144,6 +167,8 @@ class ShearRuns:
             row = envelope[name]
             return {k: float(row[k]) for k in ("input", "dem", "ci95_low", "ci95_high")}
         return {"arguments": arguments, "output_dir": output_dir, "wall_time_s": wall,
+                "build": self.settings["build"][:12],
+                "finished": datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC"),
                 "cohesion_Pa": quantity("cohesion"), "friction_angle_deg": quantity("friction_angle"),
                 "fit_r_squared_lowest": float(envelope["fit_r_squared_lowest"]["dem"]),
                 "peaks": [{"seed": int(p["specimen_seed"]), "normal_Pa": float(p["normal_stress_at_peak_Pa"]),

@@ -11,9 +11,11 @@ map with its Pareto front and the presets chosen from it.
 Every run goes through examples/run_tillage.py and is cached (key: soil, inputs,
 ranks, a digest of the decks and drivers and of the build); a second call reuses
 what is there and runs only what is missing, so a study can be stopped and
-resumed. Writes examples/accuracy/<soil>_runs.csv, PNG plots, the decks' presets
-examples/<soil>_soil/presets.in and examples/ACCURACY.md (examples/README.md,
-"Accuracy and cost")."""
+resumed. Writes accuracy/<soil>_runs.csv, PNG plots, the decks' presets
+<soil>_soil/presets.in and ACCURACY.md into --output-dir (default
+examples/output/accuracy_report); --publish writes them into examples/, replacing
+the committed study and the presets the decks read (examples/README.md, "Accuracy
+and cost")."""
 import argparse
 import csv
 import datetime
@@ -44,19 +46,10 @@ PRESET_TARGETS = (("quick", 0.15), ("default", 0.05), ("converged", 0.02))
 # The knobs' runs get this share of the budget, the presets' check through the deck the rest.
 STUDY_SHARE = 0.85
 CALIBRATION_RUNS = os.path.join(os.path.dirname(EXAMPLES_DIR), "calibration", "calibration_runs.csv")
+DEFAULT_OUTPUT = os.path.join(EXAMPLES_DIR, "output", "accuracy_report")
 
 
 # ----------------------------------------------------------------------------- the plan
-
-def primes_after(start, count):
-    """The `count` primes above `start` (seeds: LIGGGHTS wants primes > 10000)."""
-    found, n = [], start
-    while len(found) < count:
-        n += 1
-        if n % 2 and all(n % k for k in range(3, int(math.isqrt(n)) + 1, 2)):
-            found.append(n)
-    return found
-
 
 def size_scaled_stiffness(contact, bond, diameter, reference_diameter):
     """Contact spring (N/m) and bond stiffness per area (Pa/m) at `diameter` that keep the
@@ -126,8 +119,9 @@ class Runner:
 
     def key(self, inputs):
         identity = dict(self.identity, inputs=inputs)
-        if "preset" in inputs:  # its size and stiffnesses come from the soil's presets.in
-            identity["presets"] = soil_tools.file_digest([presets_path(self.soil)])
+        if "preset" in inputs:  # its size, stiffnesses and K_n* come from the soil's presets.in and calibrated.in
+            identity["presets"] = soil_tools.file_digest([presets_path(self.soil),
+                                                          presets_path(self.soil).replace("presets.in", "calibrated.in")])
         text = json.dumps(identity, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:20]
 
@@ -213,13 +207,13 @@ def run_points(runner, points, deadline, options, report):
 
 def study_seeds(options):
     """The particle seeds of every point: the decks' and the primes after it."""
-    return [DEFAULT_SEED] + primes_after(DEFAULT_SEED, options.seeds - 1)
+    return [DEFAULT_SEED] + soil_tools.primes_after(DEFAULT_SEED, options.seeds - 1)
 
 
 def run_study(soil, options, report, deadline):
     runner = Runner(soil, options)
     seeds = study_seeds(options)
-    extra_default_seeds = primes_after(seeds[-1], max(0, options.default_seeds - options.seeds))
+    extra_default_seeds = soil_tools.primes_after(seeds[-1], max(0, options.default_seeds - options.seeds))
     points = [(knob, value, inputs, seeds) for knob, value, inputs in study_plan(soil, options.quick)]
     # The default's extra seeds (standard error against n) after the time steps.
     points.insert(min(len(points), 9), points[0][:3] + (extra_default_seeds,))
@@ -692,7 +686,8 @@ def write_report(path, studies, options):
                  os.getloadavg()[0]),
              "", "    python3 examples/accuracy_cost.py --soil %s --budget-minutes %g%s" % (
                  options.soil, options.budget_minutes,
-                 (" --quick" if options.quick else "") + (" --report-only" if options.report_only else "")),
+                 "".join(" --" + name.replace("_", "-") for name in ("quick", "report_only", "publish")
+                         if getattr(options, name))),
              "", "Particle size is varied with size-independent bulk properties (examples/README.md, "
              "\"Accuracy and cost\"): K_n ∝ d, bond stiffness per area ∝ 1/d, bond strengths in Pa and "
              "the bulk density unchanged. Wall times are whole runs (settling, bonding and cut) of "
@@ -719,8 +714,8 @@ def write_report(path, studies, options):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = soil_tools.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                       formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--soil", required=True, choices=SOILS + ("both",))
     parser.add_argument("--budget-minutes", type=float, default=90.0, help="for each soil (default 90)")
     parser.add_argument("--quick", action="store_true",
@@ -729,8 +724,12 @@ def main(argv=None):
     parser.add_argument("--seeds", type=int, default=None, help="seeds per point (default 2, quick 1)")
     parser.add_argument("--default-seeds", type=int, default=5, help="seeds at the default point (default 5)")
     parser.add_argument("--launcher", help="liggghts-soil (default $SOIL_LAUNCHER, PATH, build/)")
-    parser.add_argument("--output-dir", default=EXAMPLES_DIR,
-                        help="where accuracy/ and ACCURACY.md go (default examples/)")
+    parser.add_argument("--output-dir", default=None,
+                        help="where accuracy/, ACCURACY.md and <soil>_soil/presets.in go "
+                             "(default examples/output/accuracy_report)")
+    parser.add_argument("--publish", action="store_true",
+                        help="write into examples/, replacing the committed ACCURACY.md, accuracy/ and the "
+                             "presets.in the decks read (then the presets are also run through the decks)")
     parser.add_argument("--cache-dir", default=os.path.join(EXAMPLES_DIR, "output", "accuracy"))
     parser.add_argument("--report-only", action="store_true",
                         help="write the files from the cached runs only, running nothing")
@@ -743,6 +742,11 @@ def main(argv=None):
         raise soil_tools.SoilError("--budget-minutes must be > 0 (got %g)" % options.budget_minutes)
     if options.ranks < 1 or options.seeds < 1:
         raise soil_tools.SoilError("--ranks and --seeds must be >= 1")
+    if options.publish and options.quick:
+        raise soil_tools.SoilError("--publish with --quick would replace the shipped study and presets with the "
+                                   "pipeline check's")
+    options.output_dir = soil_tools.publish_folder(options.output_dir, DEFAULT_OUTPUT,
+                                                   EXAMPLES_DIR if options.publish else None)
     options.default_wall = 10.0 if options.quick else 40.0
     folder = os.path.join(options.output_dir, "accuracy")
     os.makedirs(folder, exist_ok=True)
@@ -755,8 +759,8 @@ def main(argv=None):
             raise soil_tools.SoilError("%s: no run fitted in the budget" % soil)
         study = analyse(soil, records, skipped, runner.identity)
         write_presets(presets_path(soil, options.output_dir), study)
-        # The decks read examples/: the presets are checked through them only when written there.
-        if not options.quick and os.path.realpath(options.output_dir) == os.path.realpath(EXAMPLES_DIR):
+        # The decks read examples/: the presets are checked through them only when published there.
+        if options.publish:
             checks, skipped_checks = run_preset_checks(runner, study, started + 60.0 * options.budget_minutes,
                                                        options, print)
             study["preset_checks"] = grouped(checks)

@@ -46,8 +46,8 @@ BLADE_INPUT_FILES = ("blade_inputs.in", "tillage.in")
 # Set by this driver, not by --var.
 DRIVER_VARIABLES = ("examplesDir", "stage", "binDir", "soilBlade", "soilUee")
 # Deck files a cached bin was built by: editing one invalidates the cache.
-BIN_DECK_FILES = ("preset.in", "soil_properties.in", "strength_rule.in", "bin_inputs.in", "bin.in",
-                  "settle.in", "soil_model.in", "time_step.in", "bonding.in", "tillage.in")
+BIN_DECK_FILES = ("preset.in", "calibrated_stiffness.in", "soil_properties.in", "strength_rule.in", "bin_inputs.in",
+                  "bin.in", "settle.in", "soil_model.in", "time_step.in", "bonding.in", "tillage.in")
 
 # The reduced scene of the test suite: a small bin of large particles and a
 # shallower cut, about 4.5k particles.
@@ -143,8 +143,8 @@ def bin_key(soil, classes, variables, ranks, launcher):
     particles' insertion and packing depend on the decomposition)."""
     shaping = {name: value for name, value in variables.items()
                if name in classes["soil"] or name in classes["bin"]}
-    files = [soil_file(soil), soil_file(soil, "presets.in")] + [os.path.join(COMMON_DIR, name)
-                                                               for name in BIN_DECK_FILES]
+    files = [soil_file(soil), soil_file(soil, "presets.in"), soil_file(soil, "calibrated.in")] + \
+        [os.path.join(COMMON_DIR, name) for name in BIN_DECK_FILES]
     text = json.dumps({"soil": soil, "inputs": shaping, "decks": soil_tools.file_digest(files),
                        "build": soil_tools.build_digest(launcher), "ranks": int(ranks)}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16], shaping

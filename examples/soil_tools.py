@@ -11,6 +11,7 @@ A tool is looked up in this order (examples/README.md, "Finding the tools"):
   3. the PATH (liggghts-soil, soil-blade, soil-uee);
   4. the repository's build folder (build/liggghts-soil, build/src_extension/tools/soil-blade,
      build/calibration/soil-uee)."""
+import argparse
 import collections
 import csv
 import hashlib
@@ -34,6 +35,14 @@ class SoilError(Exception):
     def __init__(self, message, exit_code=USAGE_ERROR):
         super().__init__(message)
         self.exit_code = exit_code
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse whose errors are one line and exit status 2 (a SoilError for run_main),
+    without the usage text before it."""
+
+    def error(self, message):
+        raise SoilError(message)
 
 
 def run_main(program, main, argv=None):
@@ -290,3 +299,41 @@ def build_digest(launcher):
     """sha256 over the launcher and the libraries it loads (linked_libraries): a new
     build, or a new LIGGGHTS, is a new digest."""
     return file_digest([launcher] + linked_libraries(launcher))
+
+
+# --- what the studies share ------------------------------------------------------
+
+def primes_after(start, count):
+    """The `count` primes above `start`: the seeds of repeated runs (LIGGGHTS wants
+    primes > 10000 for its particle seeds)."""
+    found, n = [], start
+    while len(found) < count:
+        n += 1
+        if n % 2 and all(n % k for k in range(3, int(n ** 0.5) + 1, 2)):
+            found.append(n)
+    return found
+
+
+def repository_command(program, argv):
+    """The command line of a study as a report prints it: paths inside the repository
+    relative to its root, paths outside it as <outside the repository>/NAME (a report
+    names no path of the machine it was made on)."""
+    root = os.path.realpath(REPO_DIR)
+    words = [os.path.relpath(os.path.realpath(program), root)]
+    for word in argv:
+        if os.sep in word and os.path.exists(word):
+            path = os.path.realpath(word)
+            inside = path == root or path.startswith(root + os.sep)
+            word = os.path.relpath(path, root) if inside else "<outside the repository>/" + os.path.basename(path)
+        words.append(word)
+    return " ".join(words)
+
+
+def publish_folder(given, default, publish, option="--output-dir"):
+    """The folder a study writes into: `given`, else `default` (under examples/output/);
+    with `publish` the committed folder, which no other option may then redirect."""
+    if publish is not None:
+        if given is not None:
+            raise SoilError("--publish writes the committed results; %s cannot be given with it" % option)
+        return publish
+    return given if given is not None else default

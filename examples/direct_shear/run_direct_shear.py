@@ -68,7 +68,8 @@ def argument_parser():
     run.add_argument("--ranks", type=int, default=2, help="MPI ranks per LIGGGHTS run")
     run.add_argument("--launcher", help="liggghts-soil (default: $SOIL_LAUNCHER, PATH, "
                      "<repo>/build/liggghts-soil)")
-    run.add_argument("--output-dir", default="direct_shear_output", help="results directory")
+    run.add_argument("--output-dir", default=os.path.join(os.path.dirname(HERE), "output", "direct_shear"),
+                     help="results directory (default examples/output/direct_shear)")
     run.add_argument("--scene", choices=sorted(SCENES), default="full",
                      help="sample: full (default), small (pipeline check) or tillage (the calibration's)")
     run.add_argument("--specimens", type=int,
