@@ -1,50 +1,113 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
-"""A two-point miniature of the K_n calibration (--stage draught) on the reduced tillage scene:
-bracket, one root-finding step, CSV, PNG and RESULTS.md written; a second
-invocation reuses every cached run and reports the same numbers. The cache
-key changes with the number of MPI ranks and with the build (a launcher
-that differs by one byte). Bad --var input is one line and exit status 2,
-before any DEM run."""
+"""The K_n calibration (calibration/calibrate.py, its default --stage draught).
+  stopping   the stopping rule on known responses, without LIGGGHTS: it stops at
+             the first candidate whose seeds' mean lies within one standard error
+             (pooled seed spread / sqrt(n)) of the target and not before; its Newton
+             steps use the prior slope first, then the fitted one; a candidate next
+             to one already run gets more seeds there; the bracket's end with the
+             target beyond it is "no bracket"; the cache key differs for 1 and 2
+             ranks, a launcher one byte longer and another seed, and repeats;
+  bad_input  an unknown preset, a negative tolerance, a bracket that cannot contain
+             K_n*, a missing tool, an unknown --var and --publish with the reduced
+             scene: one line, exit status 2, no run started;
+  mini       from a fresh clone of HEAD with the default output folders, the reduced
+             scene: the K_n stage (2 seeds a candidate) and the direct-shear check in
+             the small box; K_n* found (exit 0), RESULTS.md with the check's c and phi,
+             their 95% intervals beside the inputs, the summed wall time of the runs,
+             their date and build digest and a command without absolute paths;
+             calibrated.in in the output folder; git status clean; a second
+             invocation takes every run from the cache with the same numbers."""
 import argparse
 import math
 import os
+import re
 import shutil
 import sys
 import tempfile
 
 import decktest
+import fresh_clone
 from decktest import soil_tools
 
 CALIBRATE = os.path.join(decktest.ROOT, "calibration", "calibrate.py")
 sys.path.insert(0, os.path.dirname(CALIBRATE))
-import calibrate as calibration  # noqa: E402  (its cache keys)
+import draught_stage  # noqa: E402
 
 
-def calibrate(workdir):
-    code, lines = decktest.run_calibrate(workdir, "--stage", "draught", "--bracket", "1e3", "3e4", "--bracket-points", "2",
-                                "--max-iterations", "1", "--jobs", "2")
-    output = "\n".join(lines)
-    print(output)
-    decktest.require(code in (0, 1), "calibrate.py finished (exit %d)" % code)
-    return output, decktest.read_csv(os.path.join(workdir, "calibration_runs.csv"))
+class Response:
+    """F = a + b ln K_n plus a fixed offset per seed (the packings' scatter)."""
+
+    def __init__(self, a=-400.0, b=80.0, scatter=(4.0, -4.0, 3.0, -3.0, 1.0, -1.0, 2.0, -2.0, 5.0, -5.0, 0.5, -0.5)):
+        self.a, self.b, self.scatter = a, b, dict(zip(draught_stage.seeds(len(scatter)), scatter))
+        self.calls = []
+
+    def draught(self, stiffness, seed):
+        return self.a + self.b * math.log(stiffness) + self.scatter[seed]
+
+    def __call__(self, points):
+        self.calls.append(list(points))
+        return [self.draught(k, seed) for k, seed in points]
 
 
-def check_bad_input(workdir):
-    code, lines = decktest.run_calibrate(workdir, "--var", "bladeDepht", "0.1")
-    decktest.require(code == 2 and len(lines) == 1 and
-                     lines[0].startswith("calibrate.py: error: unknown deck variable 'bladeDepht' (known: "),
-                     "calibrate.py --var bladeDepht 0.1: one line, exit 2 (%d): %s" % (code, lines[:3]))
-    decktest.require(not os.path.exists(os.path.join(workdir, "runs")), "no DEM run was started")
+def check_stopping():
+    target = 400.0
+    response = Response()
+    found = draught_stage.search_stiffness(response, target, 6000.0, (1e3, 1e5), 2, 6)
+    root = math.exp((target - response.a) / response.b)
+    decktest.require(found["outcome"].startswith("the target within one standard error") and
+                     abs(found["draught"] - target) <= found["standard_error"] and
+                     abs(math.log(found["stiffness"] / root)) <= 2 * found["standard_error"] / response.b,
+                     "known response: K_n* %.5g N/m (root %.5g), %.2f +- %.2f N against %.0f N after %d candidates"
+                     % (found["stiffness"], root, found["draught"], found["standard_error"], target, found["rounds"]))
+    decktest.require(all(len(batch) == 2 for batch in response.calls) and
+                     all(abs(m - target) > e for m, e in means_and_errors(response)[:-1]),
+                     "two seeds side by side per candidate; every earlier candidate was more than one standard "
+                     "error from the target")
+    first_step = math.log(response.calls[1][0][0] / 6000.0)
+    expected = (target - (response.a + response.b * math.log(6000.0))) / (draught_stage.PRIOR_RELATIVE_SLOPE * target)
+    decktest.require(abs(first_step - max(-draught_stage.MAX_STEP, min(draught_stage.MAX_STEP, expected))) < 1e-9,
+                     "the first step uses the prior slope %.2f x target per e-fold (step %.3f e-folds)"
+                     % (draught_stage.PRIOR_RELATIVE_SLOPE, first_step))
+    decktest.require(abs(found["slope"] - response.b) < 1e-6 * response.b and "fitted" in found["slope_source"],
+                     "later steps use the fitted slope (%.3f N per e-fold, response %.0f)" % (found["slope"], response.b))
+    # The target a hair beside the start: the next candidate is the start again, with 2 more seeds.
+    near = Response(scatter=(6.0, 2.0, -3.0, -5.0, 1.0, -1.0, 2.0, -2.0))
+    start_draught = near.a + near.b * math.log(5000.0)
+    again = draught_stage.search_stiffness(near, start_draught + 1.0, 5000.0, (1e3, 1e5), 2, 4)
+    first = near.calls[0][0][0]
+    decktest.require([k for k, _ in near.calls[1]] == [first, first] and
+                     [s for _, s in near.calls[1]] == draught_stage.seeds(4)[2:],
+                     "a candidate within %g of one already run is that one with the next seeds: %s"
+                     % (draught_stage.SAME_STIFFNESS, near.calls[:2]))
+    decktest.require(len(again["points"][first]) >= 4, "the stiffness then has %d seeds" % len(again["points"][first]))
+    try:
+        draught_stage.search_stiffness(Response(), 2000.0, 6000.0, (1e3, 2e4), 2, 6)
+        decktest.require(False, "a target above the bracket's draught is refused")
+    except draught_stage.CalibrationError as failure:
+        decktest.require(str(failure).startswith("no bracket: the draught at K_n = 2e+04 N/m"),
+                         "a target beyond the bracket: %s" % failure)
 
 
-def run_key(options, stiffness=1e3):
-    runs = calibration.DraughtRuns("coarse", options, {})
-    return calibration.cache_key("coarse", stiffness, runs.settings)
+def means_and_errors(response):
+    """(mean, standard error) of each candidate as the search saw it."""
+    points, out = {}, []
+    for batch in response.calls:
+        for k, seed in batch:
+            points.setdefault(k, []).append(response.draught(k, seed))
+        spread, _ = draught_stage.pooled_spread(points)
+        k = batch[0][0]
+        out.append((sum(points[k]) / len(points[k]), spread / math.sqrt(len(points[k]))))
+    return out
+
+
+def run_key(options, stiffness=1e3, seed=draught_stage.DECK_SEED):
+    runs = draught_stage.DraughtRuns("coarse", options, {})
+    return draught_stage.cache_key("coarse", stiffness, runs.settings, seed)
 
 
 def check_cache_keys(workdir):
     options = argparse.Namespace(var=[], reduced=True, ranks=1, cache_dir=os.path.join(workdir, "keys"),
-                                 launcher=soil_tools.find_tool("launcher"))
+                                 launcher=soil_tools.find_tool("launcher"), preset="default")
     one = run_key(options)
     two = run_key(argparse.Namespace(**dict(vars(options), ranks=2)))
     changed = os.path.join(workdir, "liggghts-soil")
@@ -52,32 +115,91 @@ def check_cache_keys(workdir):
     with open(changed, "ab") as handle:
         handle.write(b"\0")
     other_build = run_key(argparse.Namespace(**dict(vars(options), launcher=changed)))
-    decktest.require(len({one, two, other_build}) == 3 and run_key(options) == one,
-                     "calibration cache keys: 1 rank %s, 2 ranks %s, a launcher one byte longer %s; "
-                     "the same inputs give the same key" % (one, two, other_build))
+    other_seed = run_key(options, seed=draught_stage.seeds(2)[1])
+    decktest.require(len({one, two, other_build, other_seed}) == 4 and run_key(options) == one,
+                     "cache keys: 1 rank %s, 2 ranks %s, a launcher one byte longer %s, another seed %s; the same "
+                     "inputs give the same key" % (one, two, other_build, other_seed))
 
 
-def test():
-    workdir = tempfile.mkdtemp(prefix="soil-calibration-mini-")
-    check_bad_input(workdir)
-    check_cache_keys(workdir)
-    first_output, first = calibrate(workdir)
-    decktest.require(2 <= len(first) <= 3, "%d DEM runs (2 bracket points + at most 1 step)" % len(first))
-    draughts = [float(r["draught_mean_N"]) for r in first]
-    decktest.require(all(d > 0 and math.isfinite(d) for d in draughts), "draughts finite and positive: %s" % draughts)
-    stiffness = sorted((float(r["ballNormalStiffness_N_m"]), float(r["draught_mean_N"])) for r in first)
-    decktest.require(all(b[1] > a[1] for a, b in zip(stiffness, stiffness[1:])),
-                     "draught increases with K_n: %s" % stiffness)
-    decktest.require("K_n* =" in first_output or "not calibrated:" in first_output,
-                     "the outcome is stated (K_n* or why not)")
-    for name in ("draught_vs_stiffness.png", "RESULTS.md"):
-        decktest.require(os.path.getsize(os.path.join(workdir, name)) > 0, name + " written")
-    second_output, second = calibrate(workdir)
-    decktest.require(all(r["cached"] == "1" for r in second), "second invocation reuses every cached run")
-    decktest.require([r["draught_mean_N"] for r in second] == [r["draught_mean_N"] for r in first],
-                     "second invocation reports the same draughts")
+def calibrate(folder, *extra, **environment):
+    command = [sys.executable, os.path.join(folder, "calibration", "calibrate.py"), "--soil", "coarse", "--reduced",
+               "--shear-scene", "small", "--shear-specimens", "2"] + list(extra)
+    env = dict(os.environ, **environment)
+    return soil_tools.run(command, folder, env=env, timeout=1200)
+
+
+def check_bad_input():
+    workdir = tempfile.mkdtemp(prefix="soil-calibration-input-")
+    clone = fresh_clone.clone(workdir)
+    missing = os.path.join(workdir, "no-such-soil-uee")
+    for extra, environment, message in (
+            (["--preset", "fastest"], {}, "--preset fastest is not a preset (valid: quick, default, converged)"),
+            (["--tolerance", "-0.01"], {}, "--tolerance -0.01 must be in [0, 1)"),
+            (["--bracket", "5e4", "1e3"], {}, "--bracket 50000 1000 cannot contain K_n*: it needs 0 < LOW < HIGH"),
+            ([], {"SOIL_UEE": missing}, "$SOIL_UEE %s is not an executable file" % missing),
+            (["--var", "bladeDepht", "0.1"], {}, "unknown deck variable 'bladeDepht' (known: "),
+            (["--publish"], {}, "--publish replaces the committed results: not with --reduced")):
+        code, lines = calibrate(clone, *extra, **environment)
+        decktest.require(code == 2 and len(lines) == 1 and lines[0].startswith("calibrate.py: error: " + message),
+                         "%s: one line, exit 2 (%d): %s" % (" ".join(extra) or environment, code, lines[:3]))
+    decktest.require(not os.path.exists(os.path.join(clone, "calibration", "runs")) and
+                     not os.path.exists(os.path.join(clone, "examples", "output")), "no run was started")
+    fresh_clone.require_clean(clone, "the refused calibrations")
     decktest.cleanup(workdir)
 
 
+def results_numbers(text):
+    """The numbers of RESULTS.md's K_n* and direct-shear rows."""
+    return [line for line in text.splitlines() if line.startswith("| coarse |")]
+
+
+def check_mini():
+    workdir = tempfile.mkdtemp(prefix="soil-calibration-mini-")
+    check_cache_keys(workdir)
+    clone = fresh_clone.clone(workdir)
+    code, lines = calibrate(clone, "--start", "2000")
+    print("\n".join(lines))
+    decktest.require(code == 0 and any(l.startswith("coarse soil: K_n* = ") for l in lines),
+                     "K_n* found on the reduced scene, exit 0 (%d)" % code)
+    output = os.path.join(clone, "examples", "output", "calibration")
+    rows = decktest.read_csv(os.path.join(output, "calibration_runs.csv"))
+    decktest.require(len(rows) % 2 == 0 and 2 <= len(rows) <= 12 and
+                     all(math.isfinite(float(r["draught_mean_N"])) and float(r["draught_mean_N"]) > 0 for r in rows),
+                     "%d draught runs, two seeds a candidate, all finite and positive" % len(rows))
+    with open(os.path.join(output, "RESULTS.md")) as handle:
+        text = handle.read()
+    table = results_numbers(text)
+    check = [line for line in table if re.match(r"^\| coarse \| \S+ \| 35\.0 \| \S+ \[\S+, \S+\] \(input (inside|outside)\)"
+                                                r" \| 2\.00 \| \S+ \[\S+, \S+\] \(input (inside|outside)\) \|", line)]
+    decktest.require("## Direct shear of the calibrated soil" in text and len(check) == 1,
+                     "RESULTS.md: the direct shear at K_n* beside the inputs 35 deg and 2 kPa, with intervals: %s" % check)
+    total = sum(float(r["wall_time_s"]) for r in rows) + sum(
+        float(r["wall_time_s"]) for r in decktest.read_csv(os.path.join(output, "calibration_shear_runs.csv")))
+    summed = re.search(r"their wall times adding up to (\d+) s", text)
+    decktest.require(summed and abs(int(summed.group(1)) - total) <= 1 and
+                     re.search(r"they ran \d{4}-\d\d-\d\d \d\d:\d\d UTC.* with the build [0-9a-f]{12}", text),
+                     "RESULTS.md sums the runs' own wall times (%.0f s) and names their date and build" % total)
+    decktest.require(clone not in text and decktest.ROOT not in text and "/tmp/" not in text and
+                     "Command: `calibration/calibrate.py --soil coarse --reduced" in text,
+                     "RESULTS.md's command is relative to the repository and names no path of the machine")
+    with open(os.path.join(output, "coarse_soil", "calibrated.in")) as handle:
+        written = [l for l in handle if l.startswith("variable calibratedBallNormalStiffness_default index ")]
+    decktest.require(len(written) == 1, "calibrated.in with K_n* of the default preset in the output folder")
+    fresh_clone.require_clean(clone, "calibrate.py (the K_n stage and the check)")
+    code_again, _ = calibrate(clone, "--start", "2000")
+    again = decktest.read_csv(os.path.join(output, "calibration_runs.csv"))
+    with open(os.path.join(output, "RESULTS.md")) as handle:
+        text_again = handle.read()
+    decktest.require(code_again == 0 and all(r["cached"] == "1" for r in again) and
+                     [r["draught_mean_N"] for r in again] == [r["draught_mean_N"] for r in rows] and
+                     results_numbers(text_again) == table and "This invocation ran 0 of them anew" in text_again,
+                     "a second invocation takes every run from the cache and reports the same numbers")
+    decktest.cleanup(workdir)
+
+
+SUBTESTS = {"stopping": check_stopping, "bad_input": check_bad_input, "mini": check_mini}
+
 if __name__ == "__main__":
-    decktest.main(test)
+    if len(sys.argv) != 2 or sys.argv[1] not in SUBTESTS:
+        sys.exit("usage: check_calibration_mini.py " + "|".join(SUBTESTS))
+    decktest.main(SUBTESTS[sys.argv[1]])

@@ -47,7 +47,7 @@ SETTLE_MAX_TIME = 2.0      # s
 LOAD_CHECK_TIME = 0.01     # s between checks of the platen force while loading
 LOAD_TOLERANCE = 0.02      # loaded: mean platen force within 2% of the target
 LOAD_MAX_TIME = 8.0        # s
-TIME_STEP_FRACTION = 0.25  # of the critical step of the smallest bonded pair (model.in)
+GRAVITY = 9.81             # m/s^2
 SERVO_RESPONSE_STEPS = 200 # servo time constant against the sample's stiffness (shear.in)
 SERVO_MAX_SPEED = 0.05     # m/s
 RECORD_DIAMETERS = 0.005   # of the particle diameter: shear travel between records
@@ -88,6 +88,11 @@ def argument_parser():
                         help="uniform in d (1 +- s), or equal numbers of d (1 - s), d, d (1 + s) as the tillage bin")
     sample.add_argument("--particle-density", type=float, default=2650.0, help="(kg/m^3)")
     sample.add_argument("--local-damping", type=float, default=0.7, help="PFC local damping (-)")
+    run.add_argument("--density-scaling", type=float, default=4.0,
+                     help="F: particle density x F and gravity / F, so that every weight and force stays and the "
+                          "time step grows by sqrt(F) (quasi-static mass scaling, README.md; >= 1, default 4)")
+    run.add_argument("--time-step-fraction", type=float, default=0.5,
+                     help="time step over the critical step of the smallest bonded pair, in (0, 1) (default 0.5)")
     add_bond_options(parser.add_argument_group("bonds (strengths from c and phi of the soil)"))
     add_contact_options(parser.add_argument_group("particle contacts"))
     return parser
@@ -152,7 +157,9 @@ def parse_arguments(argv):
             ("--rolling-friction-coefficient", args.rolling_friction_coefficient,
              0 <= args.rolling_friction_coefficient <= 1, "[0, 1]"),
             ("--rolling-viscous-damping", args.rolling_viscous_damping, 0 <= args.rolling_viscous_damping <= 1, "[0, 1]"),
-            ("--rolling-stiffness-factor", args.rolling_stiffness_factor, args.rolling_stiffness_factor >= 1, ">= 1")):
+            ("--rolling-stiffness-factor", args.rolling_stiffness_factor, args.rolling_stiffness_factor >= 1, ">= 1"),
+            ("--density-scaling", args.density_scaling, args.density_scaling >= 1, ">= 1"),
+            ("--time-step-fraction", args.time_step_fraction, 0 < args.time_step_fraction < 1, "(0, 1)")):
         if not (math.isfinite(value) and valid):
             raise SoilError("%s %g is outside its valid range %s" % (name, value, text))
     if args.specimens < 2:
@@ -322,9 +329,9 @@ def model_inputs(args, scene, work):
                     + " ".join([repr(scale * args.soil_tensile_strength)] * 4))
     friction = args.particle_friction if args.particle_friction is not None else math.tan(phi)
     return {
-        "exampleDir": HERE, "timeStepFraction": TIME_STEP_FRACTION,
+        "exampleDir": HERE, "timeStepFraction": args.time_step_fraction,
         "smallestRadius": 0.5 * d * (1 - spread), "largestDiameter": d * (1 + spread),
-        "particleDensity": args.particle_density,
+        "particleDensity": args.particle_density * args.density_scaling,
         "contactNormalStiffness": kn, "contactShearStiffness": kn * args.ball_stiffness_ratio,
         "particleFriction": friction, "wallFriction": args.wall_friction,
         "bondRadiusMultiplier": args.bond_radius_multiplier,
@@ -338,9 +345,16 @@ def model_inputs(args, scene, work):
         "bondStrengthScatterSeed": args.strength_scatter_seed,
         "bondBending": args.bond_bending, "bondTwisting": args.bond_twisting,
         "bondBreakAtReach": args.bond_break_at_reach,
-        "localDamping": args.local_damping, "gravity": 9.81, "particleDiameter": d,
+        "localDamping": args.local_damping, "gravity": GRAVITY / args.density_scaling, "particleDiameter": d,
         "lowerBoxFile": os.path.join(work, "lower_box.stl"), "upperBoxFile": os.path.join(work, "upper_box.stl"),
     }
+
+
+def slow_down(args):
+    """sqrt(F): with the density x F and gravity / F the sample's motions take sqrt(F)
+    times as long (forces unchanged, accelerations / F), so the settling and loading
+    times and their checks stretch by it; the time step grows by the same factor."""
+    return math.sqrt(args.density_scaling)
 
 
 def run_liggghts(launcher, ranks, deck, variables, workdir):
@@ -355,8 +369,9 @@ def prepare_specimen(launcher, args, model, specimen):
     the settling line."""
     screen = run_liggghts(launcher, args.ranks, "prepare.in",
                           dict(model, dataFile=os.path.join(specimen["dir"], "particles.data"),
-                               settleCheckTime=SETTLE_CHECK_TIME, settleEnergyRatio=SETTLE_ENERGY_RATIO,
-                               settleMaxTime=SETTLE_MAX_TIME), specimen["dir"])
+                               settleCheckTime=SETTLE_CHECK_TIME * slow_down(args),
+                               settleEnergyRatio=SETTLE_ENERGY_RATIO,
+                               settleMaxTime=SETTLE_MAX_TIME * slow_down(args)), specimen["dir"])
     source = "the screen output of prepare.in in " + specimen["dir"]
     time_step = float(soil_tools.last_match(screen, TIME_STEP_LINE, "'time step'", source).group(1))
     return time_step, soil_tools.last_match(screen, SETTLED_LINE, "'settled:'", source).group(0)
@@ -405,8 +420,9 @@ def shear_specimen(launcher, args, model, scene, specimen, stress):
                      # axial stiffness of the sample ~ (k_n / d) A / H, H = 2 x lower half
                      sampleStiffness=model["contactNormalStiffness"] / d * area / (2 * scene["lower_height"]),
                      shearPlaneZ=scene["lower_height"], bondGap=args.bond_gap,
-                     bondBeforeLoading=int(args.bond_before_loading), loadCheckTime=LOAD_CHECK_TIME,
-                     loadTolerance=LOAD_TOLERANCE, loadMaxTime=LOAD_MAX_TIME, shearSpeed=scene["shear_speed"],
+                     bondBeforeLoading=int(args.bond_before_loading), loadCheckTime=LOAD_CHECK_TIME * slow_down(args),
+                     loadTolerance=LOAD_TOLERANCE, loadMaxTime=LOAD_MAX_TIME * slow_down(args),
+                     shearSpeed=scene["shear_speed"],
                      shearDistance=scene["shear_distance"], recordDisplacement=RECORD_DIAMETERS * d)
     screen = run_liggghts(launcher, args.ranks, "shear.in", variables, run_dir)
     loaded = soil_tools.last_match(screen, LOADED_LINE, "'loaded:'", "the screen output of shear.in in " + run_dir)
@@ -611,7 +627,7 @@ def main(argv=None):
 
     specimens, results, time_step = [], [], None
     for k in range(args.specimens):
-        specimen = make_specimen(work, scene, args.seed + k, args.particle_density)
+        specimen = make_specimen(work, scene, args.seed + k, model["particleDensity"])
         time_step, settled = prepare_specimen(launcher, args, model, specimen)
         print("specimen seed %d: %d particles, time step %.3g s; %s" % (specimen["seed"], specimen["count"],
                                                                         time_step, settled))
@@ -633,10 +649,12 @@ def main(argv=None):
     header = ["Virtual direct-shear test: %s sample, %d specimens, strength rule %s, bonds %s loading"
               % (scene_name, args.specimens, args.strength_rule, "before" if args.bond_before_loading else "after"),
               "particle friction %.3f, rolling friction %s (mu_r %.3g), contact k_n %.0f N/m, bond stiffness "
-              "%.3g / %.3g Pa/m (normal / shear), bond strength scale %.4g, time step %.3g s"
+              "%.3g / %.3g Pa/m (normal / shear), bond strength scale %.4g, time step %.3g s (%g x critical), "
+              "density scaling %g (particle density %g kg/m^3, gravity %.4g m/s^2)"
               % (model["particleFriction"], args.rolling_friction, args.rolling_friction_coefficient,
                  model["contactNormalStiffness"], args.bond_stiffness, args.bond_shear_stiffness,
-                 args.bond_strength_scale, time_step)] + box_lines
+                 args.bond_strength_scale, time_step, args.time_step_fraction, args.density_scaling,
+                 model["particleDensity"], model["gravity"])] + box_lines
     table = table_text(results, envelope, args, header, time.time() - started)
     with open(os.path.join(out, "direct_shear_table.txt"), "w") as handle:
         handle.write(table)
