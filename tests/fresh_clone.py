@@ -12,8 +12,9 @@ import decktest
 def git(folder, *arguments):
     proc = subprocess.run(["git", "-C", folder] + list(arguments), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                           encoding="utf-8", errors="replace")
-    decktest.require(proc.returncode == 0, "git %s in %s (rc %d): %s" % (" ".join(arguments), folder,
-                                                                         proc.returncode, proc.stdout.strip()[-500:]))
+    if proc.returncode != 0:
+        raise decktest.DeckFailure("git %s in %s (rc %d): %s" % (" ".join(arguments), folder, proc.returncode,
+                                                                 proc.stdout.strip()[-500:]))
     return proc.stdout
 
 
