@@ -1,8 +1,11 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """examples/accuracy_cost.py --quick: the study's pipeline on the reduced scene
-(two sizes, two time steps, one seed). The files are written, every number in
-them is finite, every run built its own bin (so its wall time is whole), and a
-second call reuses every cached run and runs nothing."""
+(two sizes, two time steps, one seed), run from a fresh git clone of HEAD with
+the default folders. The files are written into examples/output/accuracy_report,
+every number in them is finite, every run built its own bin (so its wall time is
+whole), the clone's git status stays clean (the committed ACCURACY.md, runs CSV,
+plots and presets.in untouched), --publish with --quick is refused (one line, exit
+2), and a second call reuses every cached run and runs nothing."""
 import csv
 import math
 import os
@@ -11,23 +14,30 @@ import sys
 import tempfile
 
 import decktest
+import fresh_clone
 
-SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples", "accuracy_cost.py")
 
-
-def study(folder):
-    proc = subprocess.run([sys.executable, SCRIPT, "--soil", "coarse", "--quick", "--budget-minutes", "20",
-                           "--launcher", os.environ["SOIL_LAUNCHER"], "--output-dir", folder,
-                           "--cache-dir", os.path.join(folder, "cache")],
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8", timeout=1500)
+def study(clone, *extra):
+    proc = subprocess.run([sys.executable, os.path.join(clone, "examples", "accuracy_cost.py"), "--soil", "coarse",
+                           "--quick", "--budget-minutes", "20", "--launcher", os.environ["SOIL_LAUNCHER"]] + list(extra),
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8", timeout=1500, cwd=clone)
+    if extra:
+        return proc
     decktest.require(proc.returncode == 0, "accuracy_cost.py --quick runs (rc %d)%s"
                      % (proc.returncode, "" if proc.returncode == 0 else ":\n" + proc.stdout[-3000:]))
     return proc.stdout
 
 
 def test():
-    folder = tempfile.mkdtemp(prefix="soil-accuracy-")
-    first = study(folder)
+    workdir = tempfile.mkdtemp(prefix="soil-accuracy-")
+    clone = fresh_clone.clone(workdir)
+    refused = study(clone, "--publish")
+    decktest.require(refused.returncode == 2 and refused.stdout.strip().splitlines() == [
+        "accuracy_cost.py: error: --publish with --quick would replace the shipped study and presets with the "
+        "pipeline check's"], "--quick --publish: one line, exit 2 (%d)" % refused.returncode)
+    folder = os.path.join(clone, "examples", "output", "accuracy_report")
+    cache = os.path.join(clone, "examples", "output", "accuracy")
+    first = study(clone)
     runs = os.path.join(folder, "accuracy", "coarse_runs.csv")
     for path in (runs, os.path.join(folder, "ACCURACY.md"),
                  os.path.join(folder, "accuracy", "coarse_error_vs_cost.png"),
@@ -47,12 +57,13 @@ def test():
                      all(float(p[3]) in sizes for p in presets if p[1].startswith("presetDiameter_")),
                      "presets.in written, each preset at a size that ran (%s)" % [p[1:] for p in presets])
     decktest.require("3 runs, 3 new" in first, "the first call ran all three")
-    left = [name for name in os.listdir(os.path.join(folder, "cache")) if name != "coarse"]
-    left += [name for name in os.listdir(os.path.join(folder, "cache", "coarse")) if ".bins." in name]
+    left = [name for name in os.listdir(cache) if name != "coarse"]
+    left += [name for name in os.listdir(os.path.join(cache, "coarse")) if ".bins." in name]
     decktest.require(not left, "each run built its own bin and removed it, none shared or left (%s)" % left)
-    second = study(folder)
+    fresh_clone.require_clean(clone, "accuracy_cost.py --quick")
+    second = study(clone)
     decktest.require("3 runs, 0 new" in second, "the second call reused all three from the cache")
-    decktest.cleanup(folder)
+    decktest.cleanup(workdir)
 
 
 if __name__ == "__main__":

@@ -179,7 +179,7 @@ def check_mini():
     decktest.require(summed and abs(int(summed.group(1)) - total) <= 1 and
                      re.search(r"they ran \d{4}-\d\d-\d\d \d\d:\d\d UTC.* with the build [0-9a-f]{12}", text),
                      "RESULTS.md sums the runs' own wall times (%.0f s) and names their date and build" % total)
-    decktest.require(clone not in text and decktest.ROOT not in text and "/tmp/" not in text and
+    decktest.require(clone not in text and decktest.ROOT not in text and tempfile.gettempdir() not in text and
                      "Command: `calibration/calibrate.py --soil coarse --reduced" in text,
                      "RESULTS.md's command is relative to the repository and names no path of the machine")
     with open(os.path.join(output, "coarse_soil", "calibrated.in")) as handle:

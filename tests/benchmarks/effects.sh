@@ -43,7 +43,7 @@ launcher=$build/liggghts-soil
 for tool in "$launcher" "$build/src_extension/tools/soil-blade" "$build/calibration/soil-uee"; do
   [ -x "$tool" ] || { echo "effects.sh: $tool not found: build first (cmake --build $build)" >&2; exit 2; }
 done
-work=$(mktemp -d /tmp/soil-effects-XXXXXX)
+work=$(mktemp -d -t soil-effects-XXXXXX)
 results=$work/results.tsv
 : > "$results"
 echo "effects.sh: $mode, working in $work; load at start: $(uptime)"
