@@ -153,9 +153,9 @@ def search_stiffness(evaluate, target, start, bracket, seed_count, max_rounds, t
     after max_rounds."""
     low, high = math.log(bracket[0]), math.log(bracket[1])
     points, used = {}, {}
-    log_k = min(high, max(low, math.log(start)))
+    candidate = min(bracket[1], max(bracket[0], start))
     for number in range(1, max_rounds + 1):
-        stiffness = next((k for k in points if abs(k / math.exp(log_k) - 1) <= SAME_STIFFNESS), math.exp(log_k))
+        stiffness = next((k for k in points if abs(k / candidate - 1) <= SAME_STIFFNESS), candidate)
         first = used.get(stiffness, 0)
         batch = [(stiffness, seed) for seed in seeds(first + seed_count)[first:]]
         points.setdefault(stiffness, []).extend(evaluate(batch))
@@ -178,11 +178,11 @@ def search_stiffness(evaluate, target, start, bracket, seed_count, max_rounds, t
             return result
         step = max(-MAX_STEP, min(MAX_STEP, (target - mean) / slope))
         next_k = min(high, max(low, math.log(stiffness) + step))
-        if next_k == math.log(stiffness):
+        if abs(next_k - math.log(stiffness)) < 1e-12:
             raise CalibrationError("no bracket: the draught at K_n = %.4g N/m, the end of the bracket %g..%g N/m, "
                                    "is %.2f N against the UEE target %.2f N" % (stiffness, bracket[0], bracket[1],
                                                                                 mean, target))
-        log_k = next_k
+        candidate = math.exp(next_k)
     raise CalibrationError("the target %.2f N not within the standard error after %d rounds (last: K_n %.4g N/m, "
                            "%.2f +- %.2f N)" % (target, max_rounds, result["stiffness"], result["draught"],
                                                 result["standard_error"]))
