@@ -221,7 +221,7 @@ def check_lines(summaries):
 def shear_stage_lines(summaries, options):
     if not any(s.get("shear_before") for s in summaries):
         return []
-    lines = ["", "## Shear stage: direct shear of the bin's material", "",
+    lines = ["", "## Direct shear of the bin's material (shear stage)", "",
              "Input c and phi beside the DEM's (mean over %d specimens, 95%% interval), before the shear "
              "stage (the decks' values) and after it; tolerance %.1f deg and %.0f%%."
              % (options.shear_specimens, options.phi_tolerance, 100 * options.cohesion_tolerance), "",
