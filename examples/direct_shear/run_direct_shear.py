@@ -220,7 +220,9 @@ def model_inputs(args, scene, work):
 def slow_down(args):
     """sqrt(F): with the density x F and gravity / F the sample's motions take sqrt(F)
     times as long (forces unchanged, accelerations / F), so the settling and loading
-    times and their checks stretch by it; the time step grows by the same factor."""
+    times and their checks stretch by it and the servo's speed limit shrinks by it (the
+    loading is the unscaled one, step for step); the time step grows by the same factor.
+    Only the shear keeps its speed in m/s, and so runs sqrt(F) times faster."""
     return math.sqrt(args.density_scaling)
 
 
@@ -282,7 +284,7 @@ def shear_specimen(launcher, args, model, scene, specimen, stress):
     variables = dict(model, restartFile=os.path.join(specimen["dir"], "settled.restart"),
                      platenFile=os.path.join(os.path.dirname(specimen["dir"]), "platen.stl"),
                      platenGap=0.1 * d, platenCentreX=0.5 * length, platenCentreY=0.5 * length,
-                     targetForce=stress * area, servoMaxSpeed=SERVO_MAX_SPEED,
+                     targetForce=stress * area, servoMaxSpeed=SERVO_MAX_SPEED / slow_down(args),
                      servoResponseSteps=SERVO_RESPONSE_STEPS,
                      # axial stiffness of the sample ~ (k_n / d) A / H, H = 2 x lower half
                      sampleStiffness=model["contactNormalStiffness"] / d * area / (2 * scene["lower_height"]),
