@@ -147,7 +147,11 @@ def calibrate_soil(soil, target, options):
             variables = dict(variables, ballNormalStiffness="%.6e" % stiffness)
             complete = (1, stiffness, summary["draught"], variables)
             if options.shear_check:
-                shear_check(soil, shear_runs, variables, summary, options)
+                try:
+                    shear_check(soil, shear_runs, variables, summary, options)
+                except shear_stage.ShearStageError as failure:  # K_n* stands; the check is reported
+                    summary["check_failure"] = " / ".join(str(failure).splitlines())
+                    print("%s soil: the direct-shear check failed: %s" % (soil, summary["check_failure"]))
         else:
             complete, variables = calibrate_rounds(soil, target, summary, shear_runs, options)
     except (CalibrationError, shear_stage.ShearStageError) as failure:

@@ -200,8 +200,13 @@ def stiffness_lines(summaries, options):
 
 def check_lines(summaries):
     checked = [s for s in summaries if s.get("check")]
+    failed = []
+    for s in summaries:
+        if s.get("check_failure"):
+            failed += ["", "The direct-shear check of the %s soil failed (K_n* stands): %s" % (s["soil"],
+                                                                                          s["check_failure"])]
     if not checked:
-        return []
+        return failed
     lines = ["", "## Direct shear of the calibrated soil", "",
              "The deck's material at K_n* in the virtual direct shear (`examples/direct_shear`, the tillage box; "
              "mean over the specimens with its 95% interval): reported beside the inputs the UEE was given, not "
@@ -215,7 +220,7 @@ def check_lines(summaries):
                      % (s["soil"], s["stiffness"], phi["input"], phi["dem"], phi["ci95_low"], phi["ci95_high"],
                         inside(phi), c["input"] / 1e3, c["dem"] / 1e3, c["ci95_low"] / 1e3, c["ci95_high"] / 1e3,
                         inside(c), r["fit_r_squared_lowest"], len({p["seed"] for p in r["peaks"]})))
-    return lines
+    return lines + failed
 
 
 def shear_stage_lines(summaries, options):
