@@ -205,7 +205,7 @@ def check_scale():
 
 def calibrate(workdir, *extra):
     return decktest.run_calibrate(workdir, "--stage", "shear", "--shear-scene", "small", "--shear-evaluations", "2",
-                                  *extra)
+                                  "--shear-specimens", "2", *extra)
 
 
 def check_mini():
