@@ -86,6 +86,9 @@ def direct_shear_arguments(soil, variables, options):
     diameter, ratio = preset_scaling(soil, getattr(options, "preset", "default"), number("particleDiameter"))
     return [
         "--scene", options.shear_scene, "--specimens", str(options.shear_specimens),
+        # The working depth's stresses in every box: the small box's own (up to 40 kPa, for 6 mm
+        # particles) squeeze the bin's soft 20 mm particles through the platen.
+        "--normal-stresses"] + ["%g" % stress for stress in run_direct_shear.SCENES["tillage"]["normal_stresses"]] + [
         "--size-distribution", "three_sizes",
         "--particle-diameter", repr(diameter),
         "--particle-size-spread", repr(number("particleSizeSpread")),
