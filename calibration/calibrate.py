@@ -77,8 +77,8 @@ def shear_check(soil, shear_runs, variables, summary, options):
     beside the inputs, not fitted."""
     record = shear_runs.measure(variables)
     summary["check"] = record
-    print("%s soil: direct shear at K_n* %s N/m: %s (input phi %.1f deg, c %.2f kPa)%s"
-          % (soil, variables["ballNormalStiffness"], report.shear_line(record),
+    print("%s soil: direct shear at K_n* %.4g N/m: %s (input phi %.1f deg, c %.2f kPa)%s"
+          % (soil, float(variables["ballNormalStiffness"]), report.shear_line(record),
              record["friction_angle_deg"]["input"], record["cohesion_Pa"]["input"] / 1e3,
              " [cached]" if record["cached"] else ""), flush=True)
 
