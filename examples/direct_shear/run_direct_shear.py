@@ -13,7 +13,6 @@ import argparse
 import importlib.util
 import math
 import os
-import random
 import re
 import shutil
 import sys
@@ -23,6 +22,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 import soil_tools  # noqa: E402  (examples/soil_tools.py)
 from soil_tools import SoilError, write_csv  # noqa: E402
+from shear_box import make_specimen, write_box  # noqa: E402  (the box's meshes and the poured particles)
 
 # Sample geometry and loading path (SI; lengths in particle diameters d, so that
 # --particle-diameter scales the box with the particles). "small" is the pipeline
@@ -39,15 +39,13 @@ SCENES = {
     "tillage": {"particle_diameter": 0.018, "box_diameters": 12, "lower_diameters": 4, "travel_diameters": 3.6,
                 "shear_speed": 0.01, "normal_stresses": (0.5e3, 2e3, 4e3), "specimens": 2},
 }
-PACKING_GUESS = 0.6        # sizes the particle count for a sample of 2 x lower_height
-POURING_FRACTION = 0.3     # solid fraction of the random column the particles fall from
 SETTLE_CHECK_TIME = 0.02   # s between checks of the kinetic energy while settling
 SETTLE_ENERGY_RATIO = 1e-3 # settled: kinetic energy / (total weight x mean diameter) below this
 SETTLE_MAX_TIME = 2.0      # s
 LOAD_CHECK_TIME = 0.01     # s between checks of the platen force while loading
 LOAD_TOLERANCE = 0.02      # loaded: mean platen force within 2% of the target
 LOAD_MAX_TIME = 8.0        # s
-TIME_STEP_FRACTION = 0.25  # of the critical step of the smallest bonded pair (model.in)
+GRAVITY = 9.81             # m/s^2
 SERVO_RESPONSE_STEPS = 200 # servo time constant against the sample's stiffness (shear.in)
 SERVO_MAX_SPEED = 0.05     # m/s
 RECORD_DIAMETERS = 0.005   # of the particle diameter: shear travel between records
@@ -68,7 +66,8 @@ def argument_parser():
     run.add_argument("--ranks", type=int, default=2, help="MPI ranks per LIGGGHTS run")
     run.add_argument("--launcher", help="liggghts-soil (default: $SOIL_LAUNCHER, PATH, "
                      "<repo>/build/liggghts-soil)")
-    run.add_argument("--output-dir", default="direct_shear_output", help="results directory")
+    run.add_argument("--output-dir", default=os.path.join(os.path.dirname(HERE), "output", "direct_shear"),
+                     help="results directory (default examples/output/direct_shear)")
     run.add_argument("--scene", choices=sorted(SCENES), default="full",
                      help="sample: full (default), small (pipeline check) or tillage (the calibration's)")
     run.add_argument("--specimens", type=int,
@@ -87,6 +86,11 @@ def argument_parser():
                         help="uniform in d (1 +- s), or equal numbers of d (1 - s), d, d (1 + s) as the tillage bin")
     sample.add_argument("--particle-density", type=float, default=2650.0, help="(kg/m^3)")
     sample.add_argument("--local-damping", type=float, default=0.7, help="PFC local damping (-)")
+    run.add_argument("--density-scaling", type=float, default=4.0,
+                     help="F: particle density x F and gravity / F, so that every weight and force stays and the "
+                          "time step grows by sqrt(F) (quasi-static mass scaling, README.md; >= 1, default 4)")
+    run.add_argument("--time-step-fraction", type=float, default=0.5,
+                     help="time step over the critical step of the smallest bonded pair, in (0, 1) (default 0.5)")
     add_bond_options(parser.add_argument_group("bonds (strengths from c and phi of the soil)"))
     add_contact_options(parser.add_argument_group("particle contacts"))
     return parser
@@ -151,7 +155,9 @@ def parse_arguments(argv):
             ("--rolling-friction-coefficient", args.rolling_friction_coefficient,
              0 <= args.rolling_friction_coefficient <= 1, "[0, 1]"),
             ("--rolling-viscous-damping", args.rolling_viscous_damping, 0 <= args.rolling_viscous_damping <= 1, "[0, 1]"),
-            ("--rolling-stiffness-factor", args.rolling_stiffness_factor, args.rolling_stiffness_factor >= 1, ">= 1")):
+            ("--rolling-stiffness-factor", args.rolling_stiffness_factor, args.rolling_stiffness_factor >= 1, ">= 1"),
+            ("--density-scaling", args.density_scaling, args.density_scaling >= 1, ">= 1"),
+            ("--time-step-fraction", args.time_step_fraction, 0 < args.time_step_fraction < 1, "(0, 1)")):
         if not (math.isfinite(value) and valid):
             raise SoilError("%s %g is outside its valid range %s" % (name, value, text))
     if args.specimens < 2:
@@ -177,137 +183,6 @@ def require_matplotlib():
         raise SoilError("the plot needs matplotlib: install python3-matplotlib (Debian's /usr/bin/python3 has it)")
 
 
-# --- geometry ----------------------------------------------------------------
-
-def write_stl(path, name, triangles):
-    with open(path, "w") as handle:
-        handle.write("solid %s\n" % name)
-        for triangle in triangles:
-            handle.write(" facet normal 0 0 0\n  outer loop\n")
-            for vertex in triangle:
-                handle.write("   vertex %.9g %.9g %.9g\n" % vertex)
-            handle.write("  endloop\n endfacet\n")
-        handle.write("endsolid %s\n" % name)
-
-
-def rectangle(a, b, c, d):
-    """Two triangles of the quadrilateral a-b-c-d (corners in order)."""
-    return [(a, b, c), (a, c, d)]
-
-
-def box_walls(length, z0, z1):
-    """The four side walls of a square box over [0, length]^2, from z0 to z1."""
-    walls = []
-    for (x0, y0), (x1, y1) in (((0, 0), (length, 0)), ((length, 0), (length, length)),
-                               ((length, length), (0, length)), ((0, length), (0, 0))):
-        walls += rectangle((x0, y0, z0), (x1, y1, z0), (x1, y1, z1), (x0, y0, z1))
-    return walls
-
-
-def flange(length, width, z):
-    """Horizontal ring at height z from the box rim outwards by `width`."""
-    inner = [(0, 0), (length, 0), (length, length), (0, length)]
-    outer = [(-width, -width), (length + width, -width), (length + width, length + width),
-             (-width, length + width)]
-    ring = []
-    for k in range(4):
-        i0, i1, o0, o1 = inner[k], inner[(k + 1) % 4], outer[k], outer[(k + 1) % 4]
-        ring += rectangle(i0 + (z,), o0 + (z,), o1 + (z,), i1 + (z,))
-    return ring
-
-
-def sample_solid(scene):
-    """Particle volume (m^3) of a sample 2 x lower_height high at PACKING_GUESS."""
-    return PACKING_GUESS * scene["box_length"] ** 2 * 2 * scene["lower_height"]
-
-
-def column_height(scene):
-    """Height (m) of the loose column, at POURING_FRACTION, the particles fall from."""
-    return sample_solid(scene) / (POURING_FRACTION * scene["box_length"] ** 2)
-
-
-def random_particles(scene, seed):
-    """Non-overlapping particles at random places (random sequential addition)
-    in a column over the box floor, loose enough to place quickly, with
-    diameters uniform in (1 +- s) d or in equal numbers of (1 - s) d, d, (1 + s) d."""
-    rng = random.Random(seed)
-    d, spread = scene["particle_diameter"], scene["size_spread"]
-    d_min, d_max = d * (1 - spread), d * (1 + spread)
-    length = scene["box_length"]
-    if scene["size_distribution"] == "three_sizes":
-        sizes = (d_min, d, d_max)
-        draw = lambda: rng.choice(sizes)  # noqa: E731
-        mean_cube = sum(x ** 3 for x in sizes) / 3
-    else:
-        draw = lambda: rng.uniform(d_min, d_max)  # noqa: E731
-        mean_cube = (d_max ** 4 - d_min ** 4) / (4 * (d_max - d_min)) if spread > 0 else d ** 3  # E[d^3]
-    count = int(round(sample_solid(scene) / (math.pi / 6 * mean_cube)))
-    height = column_height(scene)
-    cells = {}  # (i, j, k) of a d_max grid -> particles whose centre lies in it
-    particles = []
-    while len(particles) < count:
-        diameter = draw()
-        r = 0.5 * diameter
-        centre = (rng.uniform(r, length - r), rng.uniform(r, length - r), rng.uniform(r, height - r))
-        cell = tuple(int(x // d_max) for x in centre)
-        near = (other for di in (-1, 0, 1) for dj in (-1, 0, 1) for dk in (-1, 0, 1)
-                for other in cells.get((cell[0] + di, cell[1] + dj, cell[2] + dk), ()))
-        if any(sum((a - b) ** 2 for a, b in zip(centre, o[1])) < (r + 0.5 * o[0]) ** 2 for o in near):
-            continue
-        particles.append((diameter, centre))
-        cells.setdefault(cell, []).append(particles[-1])
-    return particles
-
-
-def write_data(path, particles, domain, density):
-    with open(path, "w") as handle:
-        handle.write("direct-shear particles (run_direct_shear.py)\n\n%d atoms\n2 atom types\n\n"
-                     % len(particles))
-        for axis, (lo, hi) in zip("xyz", domain):
-            handle.write("%.9g %.9g %slo %shi\n" % (lo, hi, axis, axis))
-        handle.write("\nAtoms\n\n")
-        for tag, (diameter, (x, y, z)) in enumerate(particles, 1):
-            handle.write("%d 1 %.9g %.9g %.9g %.9g %.9g\n" % (tag, diameter, density, x, y, z))
-
-
-def box_top(scene):
-    """Height (m) of the box walls: a particle above the column."""
-    return column_height(scene) + scene["particle_diameter"]
-
-
-def flange_width(scene):
-    """The flanges cover the strip of either half left open as they slide apart."""
-    return scene["shear_distance"] + 2 * scene["particle_diameter"]
-
-
-def write_box(work, scene):
-    """The STL meshes of the lower and upper half and the platen."""
-    length, lower = scene["box_length"], scene["lower_height"]
-    ring, top = flange_width(scene), box_top(scene)
-    write_stl(os.path.join(work, "lower_box.stl"), "lowerBox",
-              rectangle((0, 0, 0), (length, 0, 0), (length, length, 0), (0, length, 0))
-              + box_walls(length, 0, lower) + flange(length, ring, lower))
-    write_stl(os.path.join(work, "upper_box.stl"), "upperBox",
-              box_walls(length, lower, top) + flange(length, ring, lower))
-    far = length + ring + scene["shear_distance"]
-    write_stl(os.path.join(work, "platen.stl"), "platen",
-              rectangle((-ring, -ring, 0), (far, -ring, 0), (far, length + ring, 0), (-ring, length + ring, 0)))
-
-
-def make_specimen(work, scene, seed, density):
-    """A specimen's folder with its loose particle column; its particle count and
-    solid volume (m^3)."""
-    folder = os.path.join(work, "specimen_%d" % seed)
-    os.makedirs(folder)
-    particles = random_particles(scene, seed)
-    length, d, ring = scene["box_length"], scene["particle_diameter"], flange_width(scene)
-    domain = [(-ring - d, length + ring + scene["shear_distance"] + d), (-ring - d, length + ring + d),
-              (-d, box_top(scene) + d)]
-    write_data(os.path.join(folder, "particles.data"), particles, domain, density)
-    return {"seed": seed, "dir": folder, "count": len(particles),
-            "solid": sum(math.pi / 6 * p[0] ** 3 for p in particles)}
-
-
 # --- model inputs ---------------------------------------------------------------
 
 def model_inputs(args, scene, work):
@@ -321,9 +196,9 @@ def model_inputs(args, scene, work):
                     + " ".join([repr(scale * args.soil_tensile_strength)] * 4))
     friction = args.particle_friction if args.particle_friction is not None else math.tan(phi)
     return {
-        "exampleDir": HERE, "timeStepFraction": TIME_STEP_FRACTION,
+        "exampleDir": HERE, "timeStepFraction": args.time_step_fraction,
         "smallestRadius": 0.5 * d * (1 - spread), "largestDiameter": d * (1 + spread),
-        "particleDensity": args.particle_density,
+        "particleDensity": args.particle_density * args.density_scaling,
         "contactNormalStiffness": kn, "contactShearStiffness": kn * args.ball_stiffness_ratio,
         "particleFriction": friction, "wallFriction": args.wall_friction,
         "bondRadiusMultiplier": args.bond_radius_multiplier,
@@ -337,9 +212,18 @@ def model_inputs(args, scene, work):
         "bondStrengthScatterSeed": args.strength_scatter_seed,
         "bondBending": args.bond_bending, "bondTwisting": args.bond_twisting,
         "bondBreakAtReach": args.bond_break_at_reach,
-        "localDamping": args.local_damping, "gravity": 9.81, "particleDiameter": d,
+        "localDamping": args.local_damping, "gravity": GRAVITY / args.density_scaling, "particleDiameter": d,
         "lowerBoxFile": os.path.join(work, "lower_box.stl"), "upperBoxFile": os.path.join(work, "upper_box.stl"),
     }
+
+
+def slow_down(args):
+    """sqrt(F): with the density x F and gravity / F the sample's motions take sqrt(F)
+    times as long (forces unchanged, accelerations / F), so the settling and loading
+    times and their checks stretch by it and the servo's speed limit shrinks by it (the
+    loading is the unscaled one, step for step); the time step grows by the same factor.
+    Only the shear keeps its speed in m/s, and so runs sqrt(F) times faster."""
+    return math.sqrt(args.density_scaling)
 
 
 def run_liggghts(launcher, ranks, deck, variables, workdir):
@@ -354,8 +238,9 @@ def prepare_specimen(launcher, args, model, specimen):
     the settling line."""
     screen = run_liggghts(launcher, args.ranks, "prepare.in",
                           dict(model, dataFile=os.path.join(specimen["dir"], "particles.data"),
-                               settleCheckTime=SETTLE_CHECK_TIME, settleEnergyRatio=SETTLE_ENERGY_RATIO,
-                               settleMaxTime=SETTLE_MAX_TIME), specimen["dir"])
+                               settleCheckTime=SETTLE_CHECK_TIME * slow_down(args),
+                               settleEnergyRatio=SETTLE_ENERGY_RATIO,
+                               settleMaxTime=SETTLE_MAX_TIME * slow_down(args)), specimen["dir"])
     source = "the screen output of prepare.in in " + specimen["dir"]
     time_step = float(soil_tools.last_match(screen, TIME_STEP_LINE, "'time step'", source).group(1))
     return time_step, soil_tools.last_match(screen, SETTLED_LINE, "'settled:'", source).group(0)
@@ -399,13 +284,14 @@ def shear_specimen(launcher, args, model, scene, specimen, stress):
     variables = dict(model, restartFile=os.path.join(specimen["dir"], "settled.restart"),
                      platenFile=os.path.join(os.path.dirname(specimen["dir"]), "platen.stl"),
                      platenGap=0.1 * d, platenCentreX=0.5 * length, platenCentreY=0.5 * length,
-                     targetForce=stress * area, servoMaxSpeed=SERVO_MAX_SPEED,
+                     targetForce=stress * area, servoMaxSpeed=SERVO_MAX_SPEED / slow_down(args),
                      servoResponseSteps=SERVO_RESPONSE_STEPS,
                      # axial stiffness of the sample ~ (k_n / d) A / H, H = 2 x lower half
                      sampleStiffness=model["contactNormalStiffness"] / d * area / (2 * scene["lower_height"]),
                      shearPlaneZ=scene["lower_height"], bondGap=args.bond_gap,
-                     bondBeforeLoading=int(args.bond_before_loading), loadCheckTime=LOAD_CHECK_TIME,
-                     loadTolerance=LOAD_TOLERANCE, loadMaxTime=LOAD_MAX_TIME, shearSpeed=scene["shear_speed"],
+                     bondBeforeLoading=int(args.bond_before_loading), loadCheckTime=LOAD_CHECK_TIME * slow_down(args),
+                     loadTolerance=LOAD_TOLERANCE, loadMaxTime=LOAD_MAX_TIME * slow_down(args),
+                     shearSpeed=scene["shear_speed"],
                      shearDistance=scene["shear_distance"], recordDisplacement=RECORD_DIAMETERS * d)
     screen = run_liggghts(launcher, args.ranks, "shear.in", variables, run_dir)
     loaded = soil_tools.last_match(screen, LOADED_LINE, "'loaded:'", "the screen output of shear.in in " + run_dir)
@@ -610,7 +496,7 @@ def main(argv=None):
 
     specimens, results, time_step = [], [], None
     for k in range(args.specimens):
-        specimen = make_specimen(work, scene, args.seed + k, args.particle_density)
+        specimen = make_specimen(work, scene, args.seed + k, model["particleDensity"])
         time_step, settled = prepare_specimen(launcher, args, model, specimen)
         print("specimen seed %d: %d particles, time step %.3g s; %s" % (specimen["seed"], specimen["count"],
                                                                         time_step, settled))
@@ -632,10 +518,12 @@ def main(argv=None):
     header = ["Virtual direct-shear test: %s sample, %d specimens, strength rule %s, bonds %s loading"
               % (scene_name, args.specimens, args.strength_rule, "before" if args.bond_before_loading else "after"),
               "particle friction %.3f, rolling friction %s (mu_r %.3g), contact k_n %.0f N/m, bond stiffness "
-              "%.3g / %.3g Pa/m (normal / shear), bond strength scale %.4g, time step %.3g s"
+              "%.3g / %.3g Pa/m (normal / shear), bond strength scale %.4g, time step %.3g s (%g x critical), "
+              "density scaling %g (particle density %g kg/m^3, gravity %.4g m/s^2)"
               % (model["particleFriction"], args.rolling_friction, args.rolling_friction_coefficient,
                  model["contactNormalStiffness"], args.bond_stiffness, args.bond_shear_stiffness,
-                 args.bond_strength_scale, time_step)] + box_lines
+                 args.bond_strength_scale, time_step, args.time_step_fraction, args.density_scaling,
+                 model["particleDensity"], model["gravity"])] + box_lines
     table = table_text(results, envelope, args, header, time.time() - started)
     with open(os.path.join(out, "direct_shear_table.txt"), "w") as handle:
         handle.write(table)
