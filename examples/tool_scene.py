@@ -345,9 +345,12 @@ def write_includes(tools, workdir):
              % len(tools),
              "# The box holds the tools' path and their tops; its y is the bin's.",
              "variable toolTop equal %.9g+v_boxMargin" % top,
+             "# A resumed cut's box is the widened one already (examples/common/blade.in).",
+             'if "${resumeStep} > 0" then "jump SELF toolBoxReady"',
              "run 0 post no",
              "change_box all x final $(%.9g-v_boxMargin) $(v_binLength+v_boxMargin) &" % lo,
-             "    z final $(-v_boxMargin) $(v_boxTop+(v_toolTop>v_boxTop)*(v_toolTop-v_boxTop)) units box"]
+             "    z final $(-v_boxMargin) $(v_boxTop+(v_toolTop>v_boxTop)*(v_toolTop-v_boxTop)) units box",
+             "label toolBoxReady"]
     for k, tool in enumerate(tools, 1):
         name = "tool_%d.stl" % k
         tool_stl.write_ascii(os.path.join(workdir, name), tool.facets, "tool%d" % k)

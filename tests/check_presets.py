@@ -103,7 +103,8 @@ def check_bad_presets(workdir):
     copy = os.path.join(workdir, "examples")
     shutil.copytree(os.path.join(EXAMPLES, "common"), os.path.join(copy, "common"))
     os.makedirs(os.path.join(copy, "coarse_soil"))
-    shutil.copy(os.path.join(EXAMPLES, "coarse_soil", "soil.in"), os.path.join(copy, "coarse_soil"))
+    for name in ("soil.in", "calibrated.in"):
+        shutil.copy(os.path.join(EXAMPLES, "coarse_soil", name), os.path.join(copy, "coarse_soil"))
     open(os.path.join(copy, "coarse_soil", "presets.in"), "w").close()
     require_error(deck(os.path.join(workdir, "unmeasured"), examples_dir=copy, preset="converged"),
                   "preset = converged is not available for this soil", "a preset presets.in does not give")
