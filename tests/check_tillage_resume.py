@@ -31,6 +31,7 @@ import time
 import decktest
 from decktest import require, soil_tools
 from check_tillage_reduced import DRIVER, driver
+import cut_resume  # noqa: E402  (examples/cut_resume.py, on the path through decktest)
 
 INTERVAL = "0.05"  # simulated time between restart files (s): 250 steps, 10 samples
 ARGS = ("--var", "restartInterval", INTERVAL, "--var", "vtk", "1")
@@ -144,8 +145,13 @@ def test():
     with open(os.path.join(whole, "result.json")) as handle:
         reference = json.load(handle)
     step = result["resumed_from_step"]
-    sample_steps = 25  # outputInterval 0.005 s over the reduced scene's time step
-    require(step > 0 and step % (10 * sample_steps) == 0, "resumed from the restart file of step %d" % step)
+    # The steps per sample and per restart file, as the resumed cut printed them.
+    log = os.path.join(resumed, "cut.log")
+    settings = soil_tools.last_match(lines_of(log), cut_resume.OUTPUT_LINE, "'cut output:'", log)
+    sample_steps, restart_steps = int(float(settings.group(1))), int(float(settings.group(2)))
+    require(step > 0 and step % restart_steps == 0 and restart_steps % sample_steps == 0,
+            "resumed from the restart file of step %d (one every %d steps, a sample every %d)"
+            % (step, restart_steps, sample_steps))
 
     rows, whole_rows = lines_of(os.path.join(resumed, "tillage.csv")), lines_of(os.path.join(whole, "tillage.csv"))
     kept = step // sample_steps
