@@ -101,15 +101,17 @@ def find_tool(kind, given=None):
 
 def mpirun(ranks, exported=()):
     """The mpirun prefix for `ranks` ranks (root may run it; more ranks than cores are
-    allowed; no binding to cores), passing the environment variables `exported` to the ranks."""
+    allowed; no binding to cores; idle ranks yield their core), passing the environment variables `exported` to the ranks."""
     if int(ranks) < 1:
         raise SoilError("the number of MPI ranks must be >= 1 (got %s)" % ranks)
     if not shutil.which("mpirun"):
         raise SoilError("mpirun is not on the PATH (Debian package openmpi-bin)")
     command = ["mpirun"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
     # Open MPI binds the ranks of each job to the first cores: jobs run side by side (the
-    # calibration's, the tests') would all share core 0 (tests/README.md, "Jobs side by side").
-    command += ["--oversubscribe", "--bind-to", "none", "-np", str(int(ranks))]
+    # calibration's, the tests') would all share core 0; and a rank waiting for a message
+    # spins on its core unless it yields it to the ranks of the jobs beside it
+    # (tests/README.md, "Jobs side by side").
+    command += ["--oversubscribe", "--bind-to", "none", "--mca", "mpi_yield_when_idle", "1", "-np", str(int(ranks))]
     for name in exported:
         command += ["-x", name]
     return command
