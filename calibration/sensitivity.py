@@ -22,6 +22,7 @@ import soil_tools  # noqa: E402  (examples/soil_tools.py)
 import calibrate  # noqa: E402  (its options and checks)
 import draught_stage  # noqa: E402
 import report  # noqa: E402
+import sensitivity_solve  # noqa: E402
 import shear_stage  # noqa: E402
 
 # name: (kind, step, bound): "log" parameters go to value / step and value x step (per
@@ -90,12 +91,13 @@ def centre_values(soil, options, stiffness):
     return values
 
 
-def overrides(name, value, stiffness, options):
-    """The deck overrides of one side."""
+def overrides(values, stiffness, options):
+    """The deck overrides that set `values` (name -> value) at K_n = stiffness."""
     variables = dict(options.var, ballNormalStiffness="%.6e" % stiffness)
-    variables[name] = "%.6g" % value if name != "ballNormalStiffness" else "%.6e" % value
-    if name == "rollingFrictionCoefficient" and value > 0 and "rollingFriction" not in variables:
-        variables["rollingFriction"] = options.rolling_model
+    for name, value in values.items():
+        variables[name] = "%.6g" % value if name != "ballNormalStiffness" else "%.6e" % value
+        if name == "rollingFrictionCoefficient" and value > 0 and "rollingFriction" not in variables:
+            variables["rollingFriction"] = options.rolling_model
     return variables
 
 
@@ -112,19 +114,79 @@ def measure(soil, variables, options, shear_runs):
 
 
 def sensitivity_rows(soil, options, stiffness, shear_runs):
-    rows = []
+    """The table's rows of a soil and, for the solver, each parameter's step, changes
+    (draught, phi, c per e-fold or unit) and the room its bounds leave."""
+    rows, parameters = [], {}
     centre = centre_values(soil, options, stiffness)
     for name in options.parameters:
         value = centre[name]
         low, high = sides(name, value)
         print("%s soil: %s %g .. %g .. %g" % (soil, name, low, value, high), flush=True)
-        low_side = measure(soil, overrides(name, low, stiffness, options), options, shear_runs)
-        high_side = measure(soil, overrides(name, high, stiffness, options), options, shear_runs)
+        low_side = measure(soil, overrides({name: low}, stiffness, options), options, shear_runs)
+        high_side = measure(soil, overrides({name: high}, stiffness, options), options, shear_runs)
         span = distance(name, low, high)
         changes = [change(a, b, span) for a, b in zip(low_side, high_side)]
         rows.append([soil, name, "e-fold" if PARAMETERS[name][0] == "log" else "unit", "%.6g" % low, "%.6g" % value,
                      "%.6g" % high] + ["%.4f" % side[k][0] for k in range(3) for side in (low_side, high_side)] +
                     ["%.4g" % x for pair in changes for x in pair] + [options.seeds, options.shear_specimens])
+        kind, step, bound = PARAMETERS[name]
+        room = [(bound[k] if bound and bound[k] is not None else sign * math.inf) for k, sign in ((0, -1), (1, 1))]
+        if kind == "log":
+            room = [math.log(r / value) if 0 < r < math.inf and value > 0 else sign * math.inf
+                    for r, sign in zip(room, (-1, 1))]
+        else:
+            room = [r - value for r in room]
+        parameters[name] = {"step": math.log(step) if kind == "log" else step, "change": [c[0] for c in changes],
+                            "room": room, "value": value, "kind": kind}
+    return rows, parameters, centre
+
+
+COMBINATION_COLUMNS = ["soil", "name", "kind", "calibrated", "combination", "steps", "measured", "measured_se", "target",
+                       "tolerance", "met"]
+
+
+def tolerances(point, options):
+    """What counts as met at a measured point: the draught within one standard error
+    (the K_n stage's rule), phi and c within the half-widths of their 95 % intervals."""
+    t = shear_stage.run_direct_shear.student_t_quantile(0.975, options.shear_specimens - 1)
+    return [point[0][1], point[1][1] * t, point[2][1] * t]
+
+
+def combination_rows(soil, options, stiffness, shear_runs, parameters, centre):
+    """Measures the calibrated point, solves for the smallest change that meets the UEE
+    draught and the input phi and c together (sensitivity_solve.py) and, where that change
+    stays within the table's range, runs it. Rows of sensitivity_combination.csv."""
+    base = measure(soil, overrides({}, stiffness, options), options, shear_runs)
+    record = shear_runs.measure(overrides({}, stiffness, options))
+    targets = [calibrate.uee_target(soil, options), record["friction_angle_deg"]["input"],
+               record["cohesion_Pa"]["input"]]
+    at_base = tolerances(base, options)
+    result = sensitivity_solve.combination(parameters, [t - b[0] for t, b in zip(targets, base)], at_base)
+    forecast = sensitivity_solve.predicted(parameters, result, [b[0] for b in base]) if result["solvable"] else [
+        float("nan")] * 3
+    values = {name: (centre[name] * math.exp(result["changes"][name]) if parameters[name]["kind"] == "log" else
+                     centre[name] + result["changes"][name]) for name in result["changes"]}
+    measured = None
+    if result["solvable"] and result["within_range"] and not result["met_at_start"]:
+        print("%s soil: the combination within %.2f table steps: %s" % (
+            soil, result["largest_steps"], ", ".join("%s %.4g" % item for item in sorted(values.items()))), flush=True)
+        measured = measure(soil, overrides(values, values.get("ballNormalStiffness", stiffness), options), options,
+                           shear_runs)
+    rows = [[soil, name, "parameter", "%.6g" % centre[name], "%.6g" % values[name], "%.3f" % result["steps"][name],
+             "", "", "", "", ""] for name in sorted(values)]
+    for i, quantity in enumerate(sensitivity_solve.QUANTITIES):
+        got = measured[i] if measured else (float("nan"), float("nan"))
+        limit = tolerances(measured, options)[i] if measured else float("nan")
+        met = abs(got[0] - targets[i]) <= limit if measured else abs(base[i][0] - targets[i]) <= at_base[i]
+        rows.append([soil, quantity, "quantity", "%.5g" % base[i][0], "%.5g" % forecast[i], "",
+                     "%.5g" % got[0], "%.3g" % got[1], "%.5g" % targets[i],
+                     "%.3g" % (limit if measured else at_base[i]), "yes" if met else "no"])
+    verdict = ("met at the calibrated point" if result["met_at_start"] else
+               "no first-order solution" if not result["solvable"] else
+               "outside the table's range (%.1f steps)" % result["largest_steps"] if not result["within_range"] else
+               "met by the combination" if all(r[-1] == "yes" for r in rows[-3:]) else
+               "not met by the combination")
+    print("%s soil: draught, phi and c together: %s" % (soil, verdict), flush=True)
     return rows
 
 
@@ -139,9 +201,12 @@ def main(argv=None):
         % ", ".join(sorted(PARAMETERS)))
     add("--seeds", type=int, default=2, help="draught runs of each side, particle seeds (>= 2, default 2)")
     add("--no-shear", dest="shear", action="store_false", help="the draught only, no direct shears")
+    add("--no-combination", dest="combination", action="store_false",
+        help="no search for a combination that meets the draught, phi and c together")
     for name, default in (("--shear-specimens", 3), ("--shear-ranks", 2), ("--jobs", 2), ("--ranks", 1)):
         add(name, type=int, default=default)
     add("--shear-scene", choices=["tillage", "small"], default="tillage")
+    add("--model", choices=["narrow", "wide"], default="narrow", help="UEE model of the target draught (default narrow)")
     add("--rolling-model", choices=shear_stage.ROLLING_MODELS, default="epsd2",
         help="the rolling model of the rolling resistance's high side where the deck has none (default epsd2)")
     add("--reduced", action="store_true", help="the reduced scene of the test suite")
@@ -166,16 +231,22 @@ def main(argv=None):
     given = dict(options.stiffness)
     for tool, path in (("launcher", options.launcher), ("blade", options.blade), ("uee", options.uee)):
         soil_tools.find_tool(tool, path)
-    started, rows = time.time(), []
+    started, rows, combined = time.time(), [], []
     options.start = None  # calibrate.start_stiffness: the deck's K_n
     for soil in soils:
         stiffness = float(given[soil]) if soil in given else calibrated_stiffness(soil, options)
         shear_runs = shear_stage.ShearRuns(soil, options) if options.shear else None
-        rows += sensitivity_rows(soil, options, stiffness, shear_runs)
+        soil_rows, parameters, centre = sensitivity_rows(soil, options, stiffness, shear_runs)
+        rows += soil_rows
+        if shear_runs and options.combination:
+            combined += combination_rows(soil, options, stiffness, shear_runs, parameters, centre)
     os.makedirs(output, exist_ok=True)
-    path = os.path.join(output, "sensitivity.csv")
-    soil_tools.write_csv(path, COLUMNS, rows)
-    print("wrote %s (%.0f s)" % (path, time.time() - started))
+    paths = [os.path.join(output, "sensitivity.csv")]
+    soil_tools.write_csv(paths[0], COLUMNS, rows)
+    if combined:
+        paths.append(os.path.join(output, "sensitivity_combination.csv"))
+        soil_tools.write_csv(paths[1], COMBINATION_COLUMNS, combined)
+    print("wrote %s (%.0f s)" % (", ".join(paths), time.time() - started))
     return 0
 
 

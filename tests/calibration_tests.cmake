@@ -13,3 +13,6 @@ soil_deck_test(calibration.shear_strength_scale check_shear_calibration.py scale
 soil_deck_test(calibration.shear_stage_miniature check_shear_calibration.py mini)
 # The sensitivity table's machinery on a tiny scene.
 soil_deck_test(calibration.sensitivity_tiny check_sensitivity.py)
+# Its solver for a combination that meets the draught, phi and c together, on known
+# linear responses (no LIGGGHTS).
+soil_deck_test(calibration.sensitivity_solve check_sensitivity_solve.py)

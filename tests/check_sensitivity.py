@@ -3,7 +3,9 @@
 shear box, one parameter (the bond strength scale, 1 / 1.25 and 1.25 around 1) at
 K_n = 2000 N/m, two seeds and two specimens a side. sensitivity.csv is written into
 the default output folder of a fresh clone (git status stays clean) with one row whose
-changes per e-fold are the two sides' difference over ln(1.25^2), every number finite;
+changes per e-fold are the two sides' difference over ln(1.25^2), every number finite, and
+sensitivity_combination.csv with the calibrated point beside the three targets (one
+parameter cannot close three gaps: no combination is run);
 the sides of the bond radius multiplier stop at its bound 1 (one-sided there); an
 unknown parameter is one line and exit status 2."""
 import math
@@ -49,6 +51,16 @@ def test():
                      "standard errors finite: %s" % [row[k] for k in ("draught_change_se_N",
                                                                      "friction_angle_change_se_deg",
                                                                      "cohesion_change_se_Pa")])
+    combined = decktest.read_csv(os.path.join(clone, "examples", "output", "calibration", "sensitivity",
+                                              "sensitivity_combination.csv"))
+    quantities = {r["name"]: r for r in combined if r["kind"] == "quantity"}
+    decktest.require(sorted(quantities) == ["c", "draught", "phi"] and
+                     float(quantities["phi"]["target"]) == 35.0 and float(quantities["c"]["target"]) == 2000.0 and
+                     all(math.isfinite(float(r["calibrated"])) and float(r["tolerance"]) > 0 for r in
+                         quantities.values()) and
+                     not [r for r in combined if r["kind"] == "parameter"],
+                     "sensitivity_combination.csv: the calibrated point's draught, phi and c beside their targets; "
+                     "one parameter cannot close three gaps, so no combination is run: %s" % combined)
     fresh_clone.require_clean(clone, "sensitivity.py")
     decktest.cleanup(workdir)
 
