@@ -28,7 +28,12 @@ def examples_copy(workdir):
     copy = os.path.join(workdir, "examples")
     shutil.copytree(os.path.join(EXAMPLES, "common"), os.path.join(copy, "common"))
     shutil.copytree(os.path.join(EXAMPLES, "coarse_soil"), os.path.join(copy, "coarse_soil"))
-    with open(os.path.join(copy, "coarse_soil", "calibrated.in"), "a") as handle:
+    # The copy gives only converged, whatever the committed file calibrates.
+    path = os.path.join(copy, "coarse_soil", "calibrated.in")
+    with open(path) as handle:
+        kept = [line for line in handle if not report.CALIBRATED_LINE.match(line.strip())]
+    with open(path, "w") as handle:
+        handle.writelines(kept)
         handle.write("# converged: an earlier calibration\nvariable calibratedBallNormalStiffness_converged index 5555\n")
     return copy
 
