@@ -2,6 +2,7 @@
 """What calibrate.py writes: calibration_runs.csv (every draught run), its plot, the
 shear stage's CSV and envelope plot, the soils' calibrated.in (K_n* per preset, where
 the decks read it) and RESULTS.md (calibration/README.md, "Outputs")."""
+import csv
 import datetime
 import json
 import os
@@ -253,6 +254,38 @@ def run_lines(summaries, options, wall_time):
                                        new, wall_time)]
 
 
+def together_lines(here):
+    """The sensitivity study's answer (sensitivity.py's sensitivity_combination.csv beside
+    RESULTS.md or in its sensitivity/ folder): can the draught, phi and c be met together?"""
+    found = [p for p in (os.path.join(here, "sensitivity_combination.csv"),
+                         os.path.join(here, "sensitivity", "sensitivity_combination.csv")) if os.path.exists(p)]
+    if not found:
+        return ["", "## Draught, φ and c together", "",
+                "Not studied here: `calibration/sensitivity.py` writes the table this section is made from."]
+    with open(found[0]) as handle:
+        rows = list(csv.DictReader(handle))
+    lines = ["", "## Draught, φ and c together", "",
+             "From `%s` (`calibration/README.md`, \"Meeting the three targets together\"): the calibrated point "
+             "against the three targets, and the smallest change of the micro-parameters that meets all three to "
+             "first order, in the sensitivity table's steps (trusted within 2)." % os.path.relpath(found[0], here), "",
+             "| soil | quantity | calibrated | target | tolerance | first-order combination | measured there | met |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in (r for r in rows if r["kind"] == "quantity"):
+        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            r["soil"], {"draught": "draught (N)", "phi": "φ (°)", "c": "c (Pa)"}[r["name"]], r["calibrated"],
+            r["target"], r["tolerance"], r["combination"], r["measured"] or "not run", r["met"]))
+    for soil in sorted({r["soil"] for r in rows}):
+        changes = [r for r in rows if r["soil"] == soil and r["kind"] == "parameter"]
+        largest = max((abs(float(r["steps"])) for r in changes), default=float("nan"))
+        lines += ["", "%s: %s" % (soil, "; ".join("%s %s → %s (%+.1f steps)" % (
+            r["name"], r["calibrated"], r["combination"], float(r["steps"])) for r in changes) or
+            "no combination of the table's parameters closes the three gaps to first order") +
+            (" — %.1f steps at most: %s." % (largest, "within the table's range" if largest <= 2 else
+                                            "beyond the range where the table can be trusted, so not run")
+             if changes else ".")]
+    return lines
+
+
 def write_results(summaries, options, paths, wall_time, command):
     here = os.path.dirname(os.path.abspath(options.results))
     lines = ["# Calibration results", "",
@@ -261,6 +294,7 @@ def write_results(summaries, options, paths, wall_time, command):
              "Machine: %s, %d cores. Preset: %s." % (soil_tools.cpu_model(), os.cpu_count() or 0, options.preset), ""]
     lines += run_lines(summaries, options, wall_time) + [""]
     lines += stiffness_lines(summaries, options) + check_lines(summaries) + shear_stage_lines(summaries, options)
+    lines += together_lines(here)
     lines += ["", "## Micro-parameters", "", "| parameter | " + " | ".join(s["soil"] for s in summaries) + " |",
               "|---|" + "---|" * len(summaries)]
     tables = [micro_parameters(s, options) for s in summaries]

@@ -115,8 +115,9 @@ def measure(soil, variables, options, shear_runs):
 
 def sensitivity_rows(soil, options, stiffness, shear_runs):
     """The table's rows of a soil and, for the solver, each parameter's step, changes
-    (draught, phi, c per e-fold or unit) and the room its bounds leave."""
-    rows, parameters = [], {}
+    (draught, phi, c per e-fold or unit) and the room its bounds leave, the centre's
+    values and every side's measurement."""
+    rows, parameters, measured = [], {}, []
     centre = centre_values(soil, options, stiffness)
     for name in options.parameters:
         value = centre[name]
@@ -138,21 +139,25 @@ def sensitivity_rows(soil, options, stiffness, shear_runs):
             room = [r - value for r in room]
         parameters[name] = {"step": math.log(step) if kind == "log" else step, "change": [c[0] for c in changes],
                             "room": room, "value": value, "kind": kind}
-    return rows, parameters, centre
+        measured += [low_side, high_side]
+    return rows, parameters, centre, measured
 
 
 COMBINATION_COLUMNS = ["soil", "name", "kind", "calibrated", "combination", "steps", "measured", "measured_se", "target",
                        "tolerance", "met"]
 
 
-def tolerances(point, options):
-    """What counts as met at a measured point: the draught within one standard error
-    (the K_n stage's rule), phi and c within the half-widths of their 95 % intervals."""
+def tolerances(points, options):
+    """What counts as met: the draught within one standard error (the K_n stage's rule),
+    phi and c within the half-widths of their 95 % intervals, each error pooled over
+    every side of the table and the calibrated point (one pair of seeds or one set of
+    specimens alone estimates its own error poorly)."""
     t = shear_stage.run_direct_shear.student_t_quantile(0.975, options.shear_specimens - 1)
-    return [point[0][1], point[1][1] * t, point[2][1] * t]
+    pooled = [math.sqrt(sum(p[q][1] ** 2 for p in points) / len(points)) for q in range(3)]
+    return [pooled[0], pooled[1] * t, pooled[2] * t]
 
 
-def combination_rows(soil, options, stiffness, shear_runs, parameters, centre):
+def combination_rows(soil, options, stiffness, shear_runs, parameters, centre, sides):
     """Measures the calibrated point, solves for the smallest change that meets the UEE
     draught and the input phi and c together (sensitivity_solve.py) and, where that change
     stays within the table's range, runs it. Rows of sensitivity_combination.csv."""
@@ -160,7 +165,7 @@ def combination_rows(soil, options, stiffness, shear_runs, parameters, centre):
     record = shear_runs.measure(overrides({}, stiffness, options))
     targets = [calibrate.uee_target(soil, options), record["friction_angle_deg"]["input"],
                record["cohesion_Pa"]["input"]]
-    at_base = tolerances(base, options)
+    at_base = tolerances(sides + [base], options)
     result = sensitivity_solve.combination(parameters, [t - b[0] for t, b in zip(targets, base)], at_base)
     forecast = sensitivity_solve.predicted(parameters, result, [b[0] for b in base]) if result["solvable"] else [
         float("nan")] * 3
@@ -175,12 +180,12 @@ def combination_rows(soil, options, stiffness, shear_runs, parameters, centre):
     rows = [[soil, name, "parameter", "%.6g" % centre[name], "%.6g" % values[name], "%.3f" % result["steps"][name],
              "", "", "", "", ""] for name in sorted(values)]
     for i, quantity in enumerate(sensitivity_solve.QUANTITIES):
-        got = measured[i] if measured else (float("nan"), float("nan"))
-        limit = tolerances(measured, options)[i] if measured else float("nan")
-        met = abs(got[0] - targets[i]) <= limit if measured else abs(base[i][0] - targets[i]) <= at_base[i]
+        got = measured[i] if measured else base[i]
+        met = abs(got[0] - targets[i]) <= at_base[i]
         rows.append([soil, quantity, "quantity", "%.5g" % base[i][0], "%.5g" % forecast[i], "",
-                     "%.5g" % got[0], "%.3g" % got[1], "%.5g" % targets[i],
-                     "%.3g" % (limit if measured else at_base[i]), "yes" if met else "no"])
+                     "%.5g" % got[0] if measured else "", "%.3g" % got[1] if measured else "",
+                     "%.5g" % targets[i], "%.3g" % at_base[i],
+                     "yes" if met else "no"])
     verdict = ("met at the calibrated point" if result["met_at_start"] else
                "no first-order solution" if not result["solvable"] else
                "outside the table's range (%.1f steps)" % result["largest_steps"] if not result["within_range"] else
@@ -236,10 +241,10 @@ def main(argv=None):
     for soil in soils:
         stiffness = float(given[soil]) if soil in given else calibrated_stiffness(soil, options)
         shear_runs = shear_stage.ShearRuns(soil, options) if options.shear else None
-        soil_rows, parameters, centre = sensitivity_rows(soil, options, stiffness, shear_runs)
+        soil_rows, parameters, centre, sides = sensitivity_rows(soil, options, stiffness, shear_runs)
         rows += soil_rows
         if shear_runs and options.combination:
-            combined += combination_rows(soil, options, stiffness, shear_runs, parameters, centre)
+            combined += combination_rows(soil, options, stiffness, shear_runs, parameters, centre, sides)
     os.makedirs(output, exist_ok=True)
     paths = [os.path.join(output, "sensitivity.csv")]
     soil_tools.write_csv(paths[0], COLUMNS, rows)

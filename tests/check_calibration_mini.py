@@ -185,7 +185,15 @@ def check_mini():
     with open(os.path.join(output, "coarse_soil", "calibrated.in")) as handle:
         written = [l for l in handle if l.startswith("variable calibratedBallNormalStiffness_default index ")]
     decktest.require(len(written) == 1, "calibrated.in with K_n* of the default preset in the output folder")
+    decktest.require("## Draught, φ and c together\n\nNot studied here" in text,
+                     "RESULTS.md: no sensitivity table beside it, so the three targets together are 'not studied'")
     fresh_clone.require_clean(clone, "calibrate.py (the K_n stage and the check)")
+    # A sensitivity answer beside the results (as sensitivity.py writes it) is reported.
+    os.makedirs(os.path.join(output, "sensitivity"))
+    with open(os.path.join(output, "sensitivity", "sensitivity_combination.csv"), "w") as handle:
+        handle.write("soil,name,kind,calibrated,combination,steps,measured,measured_se,target,tolerance,met\n"
+                     "coarse,bondStrengthScale,parameter,1,3.5,5.614,,,,,\n"
+                     "coarse,phi,quantity,20.8,35,,,,35,7.1,no\n")
     code_again, _ = calibrate(clone, "--start", "2000")
     again = decktest.read_csv(os.path.join(output, "calibration_runs.csv"))
     with open(os.path.join(output, "RESULTS.md")) as handle:
@@ -194,6 +202,10 @@ def check_mini():
                      [r["draught_mean_N"] for r in again] == [r["draught_mean_N"] for r in rows] and
                      results_numbers(text_again) == table and "This invocation ran 0 of them anew" in text_again,
                      "a second invocation takes every run from the cache and reports the same numbers")
+    decktest.require("| coarse | φ (°) | 20.8 | 35 | 7.1 | 35 | not run | no |" in text_again and
+                     "coarse: bondStrengthScale 1 → 3.5 (+5.6 steps) — 5.6 steps at most: beyond the range where the "
+                     "table can be trusted, so not run." in text_again,
+                     "RESULTS.md reports the sensitivity's combination found beside it")
     decktest.cleanup(workdir)
 
 
