@@ -150,7 +150,7 @@ def check_bad_input():
 
 def results_numbers(text):
     """The numbers of RESULTS.md's K_n* and direct-shear rows."""
-    return [line for line in text.splitlines() if line.startswith("| coarse |")]
+    return [line for line in text.split("## Draught, φ and c together")[0].splitlines() if line.startswith("| coarse |")]
 
 
 def check_mini():
