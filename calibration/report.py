@@ -281,7 +281,9 @@ def together_lines(here):
             r["name"], r["calibrated"], r["combination"], float(r["steps"])) for r in changes) or
             "no combination of the table's parameters closes the three gaps to first order") +
             (" — %.1f steps at most: %s." % (largest, "within the table's range" if largest <= 2 else
-                                            "beyond the range where the table can be trusted, so not run")
+                                            "beyond the range where the table can be trusted" +
+                                            ("" if any(r["measured"] for r in rows if r["soil"] == soil)
+                                             else ", so not run"))
              if changes else ".")]
     return lines
 

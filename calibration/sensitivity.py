@@ -172,8 +172,8 @@ def combination_rows(soil, options, stiffness, shear_runs, parameters, centre, s
     values = {name: (centre[name] * math.exp(result["changes"][name]) if parameters[name]["kind"] == "log" else
                      centre[name] + result["changes"][name]) for name in result["changes"]}
     measured = None
-    if result["solvable"] and result["within_range"] and not result["met_at_start"]:
-        print("%s soil: the combination within %.2f table steps: %s" % (
+    if result["solvable"] and (result["within_range"] or options.beyond_range) and not result["met_at_start"]:
+        print("%s soil: the combination, %.2f table steps away at most: %s" % (
             soil, result["largest_steps"], ", ".join("%s %.4g" % item for item in sorted(values.items()))), flush=True)
         measured = measure(soil, overrides(values, values.get("ballNormalStiffness", stiffness), options), options,
                            shear_runs)
@@ -188,9 +188,11 @@ def combination_rows(soil, options, stiffness, shear_runs, parameters, centre, s
                      "yes" if met else "no"])
     verdict = ("met at the calibrated point" if result["met_at_start"] else
                "no first-order solution" if not result["solvable"] else
-               "outside the table's range (%.1f steps)" % result["largest_steps"] if not result["within_range"] else
+               "outside the table's range (%.1f steps)" % result["largest_steps"] if not measured else
                "met by the combination" if all(r[-1] == "yes" for r in rows[-3:]) else
-               "not met by the combination")
+               "not met by the combination (%s missed)" % ", ".join(r[1] for r in rows[-3:] if r[-1] == "no"))
+    if measured and not result["within_range"]:
+        verdict += ", which lies beyond the table's range (%.1f steps)" % result["largest_steps"]
     print("%s soil: draught, phi and c together: %s" % (soil, verdict), flush=True)
     return rows
 
@@ -208,6 +210,8 @@ def main(argv=None):
     add("--no-shear", dest="shear", action="store_false", help="the draught only, no direct shears")
     add("--no-combination", dest="combination", action="store_false",
         help="no search for a combination that meets the draught, phi and c together")
+    add("--beyond-range", action="store_true",
+        help="run the combination even beyond two table steps (a test of the linearisation, not a calibration)")
     for name, default in (("--shear-specimens", 3), ("--shear-ranks", 2), ("--jobs", 2), ("--ranks", 1)):
         add(name, type=int, default=default)
     add("--shear-scene", choices=["tillage", "small"], default="tillage")

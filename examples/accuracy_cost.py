@@ -632,7 +632,8 @@ def calibration_slope(soil, path):
     """(K_n*, dF/d ln K_n, UEE target) of the soil's last calibration round in
     calibration_runs.csv: K_n* the run nearest the target (as calibrate.py reports it), the
     slope fitted over the round's runs within a factor 2 of it (neighbouring runs alone
-    are too close for the draught's noise); None without runs on both sides of the target."""
+    are too close for the draught's noise), over all the round's runs where those are at one
+    stiffness; None without runs on both sides of the target or at two stiffnesses."""
     if not os.path.exists(path):
         return None
     with open(path) as handle:
@@ -647,7 +648,9 @@ def calibration_slope(soil, path):
         return None
     stiffness = min(runs, key=lambda run: abs(run[1] - target))[0]
     near = [(math.log(k), f) for k, f, _ in runs if 0.5 <= k / stiffness <= 2.0]
-    if len(near) < 2:
+    if len({x for x, _ in near}) < 2:  # a statistical stop may leave one stiffness there
+        near = [(math.log(k), f) for k, f, _ in runs]
+    if len({x for x, _ in near}) < 2:
         return None
     return stiffness, line_fit(near)[0], target
 

@@ -2,7 +2,7 @@
 """The tillage decks' resolution presets (-var preset, examples/common/preset.in and
 the soil's presets.in), on the bin stage of a small coarse bin, 1 rank:
   - every preset the coarse presets.in gives builds its bin at its particle diameter,
-    and its critical step over the default's is its size ratio within 1e-9 (the
+    and, at one K_n, its critical step over the default's is its size ratio within 1e-9 (the
     springs scale with d and the bond stiffnesses per area with 1/d, so that
     dt ∝ √(m/k) ∝ d: examples/README.md, "Accuracy and cost"); the default preset
     is the deck without one (same step to all digits);
@@ -70,9 +70,14 @@ def require_error(lines, message, what):
                      "%s stops the deck with %r" % (what, "ERROR: " + message))
 
 
+# K_n given, so that the step ratios are the size rule's alone: a preset calibrated in
+# calibrated.in runs with its own K_n* (tests/check_preset_stiffness.py).
+FIXED = {"ballNormalStiffness": 6000}
+
+
 def check_presets(workdir):
-    plain = deck(os.path.join(workdir, "plain"))
-    default = deck(os.path.join(workdir, "default"), preset="default")
+    plain = deck(os.path.join(workdir, "plain"), **FIXED)
+    default = deck(os.path.join(workdir, "default"), preset="default", **FIXED)
     reference = first_critical_step(plain)
     decktest.require(first_critical_step(default) == reference and
                      built_diameter(os.path.join(workdir, "default")) == 0.018,
@@ -80,14 +85,14 @@ def check_presets(workdir):
     presets = coarse_presets()
     for name, (diameter, ratio) in sorted(presets.items()):
         bin_dir = os.path.join(workdir, name)
-        lines = deck(bin_dir, preset=name)
+        lines = deck(bin_dir, preset=name, **FIXED)
         step = first_critical_step(lines)
         decktest.require(abs(step / reference - ratio) <= 1e-9 * ratio and built_diameter(bin_dir) == diameter,
                          "preset %s: bin at d = %g m, critical step %.9g s = %.12g x the default's (ratio %g)"
                          % (name, diameter, step, step / reference, ratio))
     if presets:
         name = sorted(presets)[0]
-        lines = deck(os.path.join(workdir, name), stage="cut", preset="default")
+        lines = deck(os.path.join(workdir, name), stage="cut", preset="default", **FIXED)
         require_error(lines, "the bin in %s was built with presetSizeRatio = %s" % (os.path.join(workdir, name),
                                                                                     "%g" % presets[name][1]),
                       "the cut of a preset-%s bin with preset default" % name)
