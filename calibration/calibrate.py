@@ -250,10 +250,13 @@ def check_options(options):
     if options.publish:
         require(not options.reduced and options.shear_scene == "tillage",
                 "--publish replaces the committed results: not with --reduced or --shear-scene small")
+    # The default preset's report is calibration/'s; another preset's has a folder of its
+    # own there, so that publishing one preset never replaces another's.
+    committed = HERE if options.preset == "default" else os.path.join(HERE, "preset_" + options.preset)
     options.output_dir = soil_tools.publish_folder(options.output_dir, DEFAULT_OUTPUT,
-                                                   HERE if options.publish else None)
+                                                   committed if options.publish else None)
     options.results = soil_tools.publish_folder(options.results, os.path.join(options.output_dir, "RESULTS.md"),
-                                                os.path.join(HERE, "RESULTS.md") if options.publish else None,
+                                                os.path.join(committed, "RESULTS.md") if options.publish else None,
                                                 "--results")
     options.soils = soils
 

@@ -6,7 +6,8 @@
              steps use the prior slope first, then the fitted one; a candidate next
              to one already run gets more seeds there; the bracket's end with the
              target beyond it is "no bracket"; the cache key differs for 1 and 2
-             ranks, a launcher one byte longer and another seed, and repeats;
+             ranks, a launcher one byte longer and another seed, and repeats; --publish
+             of a preset other than default writes into calibration/preset_<name>/;
   bad_input  an unknown preset, a negative tolerance, a bracket that cannot contain
              K_n*, a missing tool, an unknown --var and --publish with the reduced
              scene: one line, exit status 2, no run started;
@@ -209,7 +210,19 @@ def check_mini():
     decktest.cleanup(workdir)
 
 
-SUBTESTS = {"stopping": check_stopping, "bad_input": check_bad_input, "mini": check_mini}
+def check_publish_folders():
+    """--publish of the default preset writes into calibration/, of another preset into
+    calibration/preset_<name>/, so that one preset's report never replaces another's."""
+    import calibrate  # noqa: E402  (calibration/calibrate.py; parses only, runs nothing)
+    here = os.path.dirname(CALIBRATE)
+    for preset, folder in (("default", here), ("quick", os.path.join(here, "preset_quick"))):
+        options = calibrate.parse_arguments(["--soil", "coarse", "--preset", preset, "--publish"])
+        decktest.require(options.output_dir == folder and options.results == os.path.join(folder, "RESULTS.md"),
+                         "--publish --preset %s writes into %s" % (preset, os.path.relpath(folder, decktest.ROOT)))
+
+
+SUBTESTS = {"stopping": lambda: (check_stopping(), check_publish_folders()), "bad_input": check_bad_input,
+            "mini": check_mini}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in SUBTESTS:
