@@ -157,15 +157,15 @@ def tolerances(points, options):
     return [pooled[0], pooled[1] * t, pooled[2] * t]
 
 
-def combination_rows(soil, options, stiffness, shear_runs, parameters, centre, sides):
+def combination_rows(soil, options, stiffness, shear_runs, parameters, centre, side_points):
     """Measures the calibrated point, solves for the smallest change that meets the UEE
     draught and the input phi and c together (sensitivity_solve.py) and, where that change
     stays within the table's range, runs it. Rows of sensitivity_combination.csv."""
     base = measure(soil, overrides({}, stiffness, options), options, shear_runs)
-    record = shear_runs.measure(overrides({}, stiffness, options))
+    record = shear_runs.measure(overrides({}, stiffness, options))  # the cached shear again, for its inputs
     targets = [calibrate.uee_target(soil, options), record["friction_angle_deg"]["input"],
                record["cohesion_Pa"]["input"]]
-    at_base = tolerances(sides + [base], options)
+    at_base = tolerances(side_points + [base], options)
     result = sensitivity_solve.combination(parameters, [t - b[0] for t, b in zip(targets, base)], at_base)
     forecast = sensitivity_solve.predicted(parameters, result, [b[0] for b in base]) if result["solvable"] else [
         float("nan")] * 3
@@ -245,10 +245,10 @@ def main(argv=None):
     for soil in soils:
         stiffness = float(given[soil]) if soil in given else calibrated_stiffness(soil, options)
         shear_runs = shear_stage.ShearRuns(soil, options) if options.shear else None
-        soil_rows, parameters, centre, sides = sensitivity_rows(soil, options, stiffness, shear_runs)
+        soil_rows, parameters, centre, side_points = sensitivity_rows(soil, options, stiffness, shear_runs)
         rows += soil_rows
         if shear_runs and options.combination:
-            combined += combination_rows(soil, options, stiffness, shear_runs, parameters, centre, sides)
+            combined += combination_rows(soil, options, stiffness, shear_runs, parameters, centre, side_points)
     os.makedirs(output, exist_ok=True)
     paths = [os.path.join(output, "sensitivity.csv")]
     soil_tools.write_csv(paths[0], COLUMNS, rows)
