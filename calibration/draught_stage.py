@@ -41,13 +41,17 @@ class CalibrationError(soil_tools.SoilError):
         super().__init__(message, soil_tools.RUN_FAILURE)
 
 
+# K_n (N/m) as the runs are given it and keyed by; calibrated.in carries the same text.
+STIFFNESS_FORMAT = "%.6e"
+
+
 def seeds(count, first=DECK_SEED):
     """The particle seeds of a point's runs: the decks' and the primes after it."""
     return ([first] + soil_tools.primes_after(first, count - 1))[:count]
 
 
 def cache_key(soil, stiffness, settings, seed=DECK_SEED):
-    text = json.dumps({"soil": soil, "ballNormalStiffness": "%.6e" % stiffness, "particleSeed": seed,
+    text = json.dumps({"soil": soil, "ballNormalStiffness": STIFFNESS_FORMAT % stiffness, "particleSeed": seed,
                        "settings": settings}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -81,7 +85,7 @@ class DraughtRuns:
         if os.path.exists(path):
             with open(path) as handle:
                 return dict(json.load(handle), cached=True)
-        variables = dict(self.variables, ballNormalStiffness="%.6e" % stiffness, particleSeed=str(seed))
+        variables = dict(self.variables, ballNormalStiffness=STIFFNESS_FORMAT % stiffness, particleSeed=str(seed))
         started = time.time()
         try:
             case = run_tillage.run_case(self.soil, variables, ranks=self.options.ranks,

@@ -15,6 +15,7 @@ sys.path.insert(0, os.path.join(ROOT, "examples"))
 import run_tillage  # noqa: E402  (examples/run_tillage.py)
 import soil_tools  # noqa: E402  (examples/soil_tools.py)
 
+import draught_stage  # noqa: E402
 import plot_calibration  # noqa: E402
 import shear_stage  # noqa: E402
 
@@ -47,7 +48,7 @@ def write_outputs(summaries, options):
         for number, runs, r in draught_records(summary):
             rows.append([summary["soil"], number, options.preset, runs.variables.get("ballFrictionCoefficient", ""),
                          runs.variables.get("rollingFrictionCoefficient", ""),
-                         runs.variables.get("bondStrengthScale", ""), "%.6g" % r["ballNormalStiffness_N_m"],
+                         runs.variables.get("bondStrengthScale", ""), stiffness_text(r["ballNormalStiffness_N_m"]),
                          r.get("particleSeed", ""), "%.4f" % r["draught_mean_N"], "%.4f" % r["draught_std_N"],
                          "%.4f" % summary["target"], "%.1f" % r["wall_time_s"], int(r["cached"])])
     soil_tools.write_csv(paths["runs_csv"], ["soil", "round", "preset", "ballFrictionCoefficient",
@@ -85,6 +86,12 @@ def write_outputs(summaries, options):
     return paths
 
 
+def stiffness_text(stiffness):
+    """K_n (N/m) as the runs are given it (draught_stage.py), so that a deck reading it runs
+    the very K_n the calibration ran."""
+    return draught_stage.STIFFNESS_FORMAT % stiffness
+
+
 def read_calibrated(path):
     """{preset: (K_n text, its comment line)} of a calibrated.in."""
     found, comment = {}, ""
@@ -112,7 +119,7 @@ def write_calibrated(summaries, options):
         entries = read_calibrated(committed)
         found = s["search"]
         records = [r for _, _, r in draught_records(s)]
-        entries[options.preset] = ("%.6g" % s["stiffness"], "# %s: draught %.1f +- %.1f N (%d seeds) against the UEE's "
+        entries[options.preset] = (stiffness_text(s["stiffness"]), "# %s: draught %.1f +- %.1f N (%d seeds) against the UEE's "
                                    "%.1f N; runs of %s, build %s" % (
                                        options.preset, found["draught"], found["standard_error"],
                                        len(found["points"][found["stiffness"]]), s["target"],

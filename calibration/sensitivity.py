@@ -51,6 +51,17 @@ def sides(name, value):
     return low, high
 
 
+def room(name, value):
+    """How far the parameter may move down and up from `value` before its bounds, in
+    the solver's units (e-folds for "log" parameters, units for the others)."""
+    kind, _, bound = PARAMETERS[name]
+    limits = [(bound[k] if bound and bound[k] is not None else sign * math.inf) for k, sign in ((0, -1), (1, 1))]
+    if kind == "log":
+        return [math.log(r / value) if 0 < r < math.inf and value > 0 else sign * math.inf
+                for r, sign in zip(limits, (-1, 1))]
+    return [r - value for r in limits]
+
+
 def distance(name, low, high):
     return math.log(high / low) if PARAMETERS[name][0] == "log" else high - low
 
@@ -93,16 +104,21 @@ def centre_values(soil, options, stiffness):
 
 def overrides(values, stiffness, options):
     """The deck overrides that set `values` (name -> value) at K_n = stiffness."""
-    variables = dict(options.var, ballNormalStiffness="%.6e" % stiffness)
+    variables = dict(options.var, ballNormalStiffness=draught_stage.STIFFNESS_FORMAT % stiffness)
     for name, value in values.items():
-        variables[name] = "%.6g" % value if name != "ballNormalStiffness" else "%.6e" % value
+        variables[name] = "%.6g" % value if name != "ballNormalStiffness" else draught_stage.STIFFNESS_FORMAT % value
         if name == "rollingFrictionCoefficient" and value > 0 and "rollingFriction" not in variables:
             variables["rollingFriction"] = options.rolling_model
     return variables
 
 
 def measure(soil, variables, options, shear_runs):
-    """(draught mean, se), (phi, se), (c, se) of one set of overrides."""
+    """(draught mean, se), (phi, se), (c, se) of one set of overrides; see measure_with_record."""
+    return measure_with_record(soil, variables, options, shear_runs)[0]
+
+
+def measure_with_record(soil, variables, options, shear_runs):
+    """measure()'s triple and the direct shear's record (None without shear runs)."""
     runs = draught_stage.DraughtRuns(soil, options, {k: v for k, v in variables.items() if k != "ballNormalStiffness"})
     stiffness = float(variables["ballNormalStiffness"])
     draughts = runs.evaluate([(stiffness, seed) for seed in draught_stage.seeds(options.seeds)])
@@ -110,7 +126,7 @@ def measure(soil, variables, options, shear_runs):
     shear = ((shear_error(record["friction_angle_deg"], options.shear_specimens),
               shear_error(record["cohesion_Pa"], options.shear_specimens)) if record else
              ((float("nan"), float("nan")),) * 2)
-    return (mean_and_error(draughts),) + shear
+    return (mean_and_error(draughts),) + shear, record
 
 
 def sensitivity_rows(soil, options, stiffness, shear_runs):
@@ -130,15 +146,9 @@ def sensitivity_rows(soil, options, stiffness, shear_runs):
         rows.append([soil, name, "e-fold" if PARAMETERS[name][0] == "log" else "unit", "%.6g" % low, "%.6g" % value,
                      "%.6g" % high] + ["%.4f" % side[k][0] for k in range(3) for side in (low_side, high_side)] +
                     ["%.4g" % x for pair in changes for x in pair] + [options.seeds, options.shear_specimens])
-        kind, step, bound = PARAMETERS[name]
-        room = [(bound[k] if bound and bound[k] is not None else sign * math.inf) for k, sign in ((0, -1), (1, 1))]
-        if kind == "log":
-            room = [math.log(r / value) if 0 < r < math.inf and value > 0 else sign * math.inf
-                    for r, sign in zip(room, (-1, 1))]
-        else:
-            room = [r - value for r in room]
+        kind, step, _ = PARAMETERS[name]
         parameters[name] = {"step": math.log(step) if kind == "log" else step, "change": [c[0] for c in changes],
-                            "room": room, "value": value, "kind": kind}
+                            "room": room(name, value), "value": value, "kind": kind}
         measured += [low_side, high_side]
     return rows, parameters, centre, measured
 
@@ -161,8 +171,7 @@ def combination_rows(soil, options, stiffness, shear_runs, parameters, centre, s
     """Measures the calibrated point, solves for the smallest change that meets the UEE
     draught and the input phi and c together (sensitivity_solve.py) and, where that change
     stays within the table's range, runs it. Rows of sensitivity_combination.csv."""
-    base = measure(soil, overrides({}, stiffness, options), options, shear_runs)
-    record = shear_runs.measure(overrides({}, stiffness, options))  # the cached shear again, for its inputs
+    base, record = measure_with_record(soil, overrides({}, stiffness, options), options, shear_runs)
     targets = [calibrate.uee_target(soil, options), record["friction_angle_deg"]["input"],
                record["cohesion_Pa"]["input"]]
     at_base = tolerances(side_points + [base], options)

@@ -40,8 +40,11 @@ def examples_copy(workdir):
 
 def write_quick(copy, workdir):
     """calibrate.py's writer, as --publish runs it, with the examples at the copy."""
-    summary = {"soil": "coarse", "stiffness": 2345.6, "calibrated": True, "target": 472.3, "rounds": [],
-               "search": {"draught": 470.0, "standard_error": 5.0, "stiffness": 2345.6, "points": {2345.6: [465, 475]}}}
+    # Seven significant digits, as the calibration's runs are given K_n (draught_stage.STIFFNESS_FORMAT):
+    # a deck reading calibrated.in runs the K_n the calibration ran, not a rounded neighbour.
+    summary = {"soil": "coarse", "stiffness": 2345.6789, "calibrated": True, "target": 472.3, "rounds": [],
+               "search": {"draught": 470.0, "standard_error": 5.0, "stiffness": 2345.6789,
+                          "points": {2345.6789: [465, 475]}}}
     options = argparse.Namespace(preset="quick", publish=True, stage="draught", output_dir=workdir)
     saved = run_tillage.EXAMPLES_DIR
     run_tillage.EXAMPLES_DIR = copy
@@ -52,8 +55,15 @@ def write_quick(copy, workdir):
     path = os.path.join(copy, "coarse_soil", "calibrated.in")
     entries = report.read_calibrated(path)
     decktest.require(paths == {"calibrated_coarse": path} and
-                     {k: v[0] for k, v in entries.items()} == {"quick": "2345.6", "converged": "5555"},
+                     {k: v[0] for k, v in entries.items()} == {"quick": "2.345679e+03", "converged": "5555"},
                      "calibrated.in: quick written beside the converged preset it had: %s" % entries)
+
+
+# The small bin's 0.2 m is only 6 of the quick preset's largest particles deep: its insertion
+# column (1.25 x the depth, bin.in) leaves about one to spare, and at K_n 2345.679 N/m the bed
+# settled 0.231 m high, short of the trim height plus a particle (0.232 m). The spare height
+# grows with the depth, the particle does not.
+DEEPER_BIN = 0.3
 
 
 def built(bin_dir):
@@ -66,17 +76,17 @@ def test():
     workdir = tempfile.mkdtemp(prefix="soil-preset-stiffness-")
     copy = examples_copy(workdir)
     write_quick(copy, workdir)
-    for preset, expected in (("quick", 2345.6), ("default", 6000.0)):
+    for preset, expected in (("quick", 2345.679), ("default", 6000.0)):
         bin_dir = os.path.join(workdir, preset)
-        lines = check_presets.deck(bin_dir, examples_dir=copy, preset=preset)
+        lines = check_presets.deck(bin_dir, examples_dir=copy, preset=preset, binSoilDepth=DEEPER_BIN)
         decktest.require(built(bin_dir) == expected, "preset %s: bin built with K_n %g N/m (expected %g)%s"
                          % (preset, built(bin_dir), expected, "" if preset != "quick" else ": " + next(
                              (l for l in lines if l.startswith("ballNormalStiffness ")), "no line")))
     # An input error stops the deck before the bin: the stiffness line is printed first.
     lines = check_presets.deck(os.path.join(workdir, "given"), examples_dir=copy, preset="quick",
                                ballNormalStiffness=7000, bladeDepth=-0.1)
-    decktest.require("ballNormalStiffness 7000 N/m; the calibrated K_n* of preset quick: 2345.6 N/m (calibrated.in)"
-                     in lines, "-var ballNormalStiffness 7000 wins over the calibrated 2345.6 N/m")
+    decktest.require("ballNormalStiffness 7000 N/m; the calibrated K_n* of preset quick: 2345.679 N/m (calibrated.in)"
+                     in lines, "-var ballNormalStiffness 7000 wins over the calibrated 2345.679 N/m")
     decktest.cleanup(workdir)
 
 
