@@ -444,6 +444,22 @@ void FixActiveZoneMesh::setUpGrid()
   movingHere.assign(total, 0);
   movingAll.assign(total, 0);
   nearMoving.assign(total, 0);
+  // The cell offsets whose box is within Lw of a cell's box.
+  nearOffsets.clear();
+  int reach[3];
+  for (int d = 0; d < 3; d++) reach[d] = static_cast<int>(std::ceil(wakeDistance / cellSize[d])) + 1;
+  const double limitSq = wakeDistance * wakeDistance;
+  for (int z = -reach[2]; z <= reach[2]; z++)
+    for (int y = -reach[1]; y <= reach[1]; y++)
+      for (int x = -reach[0]; x <= reach[0]; x++) {
+        const int offset[3] = {x, y, z};
+        double gapSq = 0.0;
+        for (int d = 0; d < 3; d++) {
+          const double gap = std::max(0, std::abs(offset[d]) - 1) * cellSize[d];
+          gapSq += gap * gap;
+        }
+        if (gapSq < limitSq) nearOffsets.insert(nearOffsets.end(), offset, offset + 3);
+      }
 }
 
 int FixActiveZoneMesh::cellOf(const double *x) const
@@ -459,30 +475,16 @@ int FixActiveZoneMesh::cellOf(const double *x) const
 void FixActiveZoneMesh::markNearMoving()
 {
   std::fill(nearMoving.begin(), nearMoving.end(), 0);
-  int reach[3];
-  for (int d = 0; d < 3; d++) reach[d] = static_cast<int>(std::ceil(wakeDistance / cellSize[d])) + 1;
-  const double limitSq = wakeDistance * wakeDistance;
+  const size_t offsets = nearOffsets.size();
   for (int cz = 0; cz < cells[2]; cz++)
     for (int cy = 0; cy < cells[1]; cy++)
       for (int cx = 0; cx < cells[0]; cx++) {
         if (!movingAll[(cz * cells[1] + cy) * cells[0] + cx]) continue;
-        const int centre[3] = {cx, cy, cz};
-        int from[3], to[3];
-        for (int d = 0; d < 3; d++) {
-          from[d] = std::max(0, centre[d] - reach[d]);
-          to[d] = std::min(cells[d] - 1, centre[d] + reach[d]);
+        for (size_t k = 0; k < offsets; k += 3) {
+          const int x = cx + nearOffsets[k], y = cy + nearOffsets[k + 1], z = cz + nearOffsets[k + 2];
+          if (x < 0 || y < 0 || z < 0 || x >= cells[0] || y >= cells[1] || z >= cells[2]) continue;
+          nearMoving[(z * cells[1] + y) * cells[0] + x] = 1;
         }
-        for (int z = from[2]; z <= to[2]; z++)
-          for (int y = from[1]; y <= to[1]; y++)
-            for (int x = from[0]; x <= to[0]; x++) {
-              const int offset[3] = {x - cx, y - cy, z - cz};
-              double gapSq = 0.0;  // between the two cells' boxes
-              for (int d = 0; d < 3; d++) {
-                const double gap = std::max(0, std::abs(offset[d]) - 1) * cellSize[d];
-                gapSq += gap * gap;
-              }
-              if (gapSq < limitSq) nearMoving[(z * cells[1] + y) * cells[0] + x] = 1;
-            }
       }
 }
 

@@ -102,6 +102,7 @@ class FixActiveZoneMesh : public Fix {
   int cells[3];
   std::vector<unsigned char> movingHere, movingAll;
   std::vector<unsigned char> nearMoving;
+  std::vector<int> nearOffsets;  // x, y, z of the cell offsets within Lw (box to box)
 };
 
 }

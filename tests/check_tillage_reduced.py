@@ -109,6 +109,7 @@ def check_soil_response(result, screen):
 
 BAD_INPUTS = (
     (["--var", "bladeDepth", "-0.1"], 2, "error: bladeDepth = -0.1 m is outside its valid range"),
+    (["--var", "neighborSkinDiameters", "0"], 2, "neighborSkinDiameters = 0 is outside its valid range (> 0)"),
     (["--var", "bladeDepht", "0.1"], 2, "unknown deck variable 'bladeDepht'"),
     (["--var", "bladeRakeAngle", "steep"], 2, "--var bladeRakeAngle steep: a number is needed"),
     (["--var", "ballFrictionCoefficient", "rough"], 2, "--var ballFrictionCoefficient rough: a number is needed"),
