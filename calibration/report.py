@@ -261,9 +261,10 @@ def run_lines(summaries, options, wall_time):
                                        new, wall_time)]
 
 
-def together_lines(here):
+def together_lines(here, calibration_builds):
     """The sensitivity study's answer (sensitivity.py's sensitivity_combination.csv beside
-    RESULTS.md or in its sensitivity/ folder): can the draught, phi and c be met together?"""
+    RESULTS.md or in its sensitivity/ folder): can the draught, phi and c be met together?
+    Says when its runs were of another build than the calibration's (calibration_builds)."""
     found = [p for p in (os.path.join(here, "sensitivity_combination.csv"),
                          os.path.join(here, "sensitivity", "sensitivity_combination.csv")) if os.path.exists(p)]
     if not found:
@@ -274,7 +275,8 @@ def together_lines(here):
     lines = ["", "## Draught, φ and c together", "",
              "From `%s` (`calibration/README.md`, \"Meeting the three targets together\"): the calibrated point "
              "against the three targets, and the smallest change of the micro-parameters that meets all three to "
-             "first order, in the sensitivity table's steps (trusted within 2)." % os.path.relpath(found[0], here), "",
+             "first order, in the sensitivity table's steps (trusted within 2). %s" % (
+                 os.path.relpath(found[0], here), sensitivity_build_line(rows, calibration_builds)), "",
              "| soil | quantity | calibrated | target | tolerance | first-order combination | measured there | met |",
              "|---|---|---|---|---|---|---|---|"]
     for r in (r for r in rows if r["kind"] == "quantity"):
@@ -295,6 +297,16 @@ def together_lines(here):
     return lines
 
 
+def sensitivity_build_line(rows, calibration_builds):
+    found = sorted({r.get("build") or "" for r in rows} - {""})
+    if not found:
+        return "Its runs' build is not in the file (written before the file recorded it)."
+    if set(found) <= set(calibration_builds):
+        return "Its runs were of the build of the calibration above (%s)." % ", ".join(found)
+    return ("Its runs were of build %s, not the calibration's (%s): the sensitivity was not run again on this "
+            "build." % (", ".join(found), ", ".join(sorted(calibration_builds))))
+
+
 def write_results(summaries, options, paths, wall_time, command):
     here = os.path.dirname(os.path.abspath(options.results))
     lines = ["# Calibration results", "",
@@ -303,7 +315,7 @@ def write_results(summaries, options, paths, wall_time, command):
              "Machine: %s, %d cores. Preset: %s." % (soil_tools.cpu_model(), os.cpu_count() or 0, options.preset), ""]
     lines += run_lines(summaries, options, wall_time) + [""]
     lines += stiffness_lines(summaries, options) + check_lines(summaries) + shear_stage_lines(summaries, options)
-    lines += together_lines(here)
+    lines += together_lines(here, {r.get("build", "unknown") for s in summaries for _, _, r in draught_records(s)})
     lines += ["", "## Micro-parameters", "", "| parameter | " + " | ".join(s["soil"] for s in summaries) + " |",
               "|---|" + "---|" * len(summaries)]
     tables = [micro_parameters(s, options) for s in summaries]

@@ -154,7 +154,7 @@ def sensitivity_rows(soil, options, stiffness, shear_runs):
 
 
 COMBINATION_COLUMNS = ["soil", "name", "kind", "calibrated", "combination", "steps", "measured", "measured_se", "target",
-                       "tolerance", "met"]
+                       "tolerance", "met", "build"]
 
 
 def tolerances(points, options):
@@ -203,7 +203,8 @@ def combination_rows(soil, options, stiffness, shear_runs, parameters, centre, s
     if measured and not result["within_range"]:
         verdict += ", which lies beyond the table's range (%.1f steps)" % result["largest_steps"]
     print("%s soil: draught, phi and c together: %s" % (soil, verdict), flush=True)
-    return rows
+    build = soil_tools.build_digest(soil_tools.find_tool("launcher", options.launcher))[:12]
+    return [row + [build] for row in rows]
 
 
 def main(argv=None):

@@ -207,6 +207,8 @@ def check_mini():
                      "coarse: bondStrengthScale 1 → 3.5 (+5.6 steps) — 5.6 steps at most: beyond the range where the "
                      "table can be trusted, so not run." in text_again,
                      "RESULTS.md reports the sensitivity's combination found beside it")
+    decktest.require("Its runs' build is not in the file" in text_again,
+                     "RESULTS.md says the sensitivity file does not name its runs' build")
     decktest.cleanup(workdir)
 
 

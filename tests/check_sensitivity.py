@@ -5,7 +5,8 @@ K_n = 2000 N/m, two seeds and two specimens a side. sensitivity.csv is written i
 the default output folder of a fresh clone (git status stays clean) with one row whose
 changes per e-fold are the two sides' difference over ln(1.25^2), every number finite, and
 sensitivity_combination.csv with the calibrated point beside the three targets (one
-parameter cannot close three gaps: no combination is run);
+parameter cannot close three gaps: no combination is run), each row naming the build of
+its runs;
 the sides of the bond radius multiplier stop at its bound 1 (one-sided there); an
 unknown parameter is one line and exit status 2."""
 import math
@@ -61,6 +62,9 @@ def test():
                      not [r for r in combined if r["kind"] == "parameter"],
                      "sensitivity_combination.csv: the calibrated point's draught, phi and c beside their targets; "
                      "one parameter cannot close three gaps, so no combination is run: %s" % combined)
+    build = soil_tools.build_digest(soil_tools.find_tool("launcher"))[:12]
+    decktest.require(all(r["build"] == build for r in combined),
+                     "sensitivity_combination.csv names the build of its runs (%s) in every row" % build)
     fresh_clone.require_clean(clone, "sensitivity.py")
     decktest.cleanup(workdir)
 
