@@ -59,13 +59,6 @@ def write_quick(copy, workdir):
                      "calibrated.in: quick written beside the converged preset it had: %s" % entries)
 
 
-# The small bin's 0.2 m is only 6 of the quick preset's largest particles deep: its insertion
-# column (1.25 x the depth, bin.in) leaves about one to spare, and at K_n 2345.679 N/m the bed
-# settled 0.231 m high, short of the trim height plus a particle (0.232 m). The spare height
-# grows with the depth, the particle does not.
-DEEPER_BIN = 0.3
-
-
 def built(bin_dir):
     with open(os.path.join(bin_dir, "bin_state.in")) as handle:
         match = re.search(r"^variable built_ballNormalStiffness equal (\S+)$", handle.read(), re.M)
@@ -78,7 +71,7 @@ def test():
     write_quick(copy, workdir)
     for preset, expected in (("quick", 2345.679), ("default", 6000.0)):
         bin_dir = os.path.join(workdir, preset)
-        lines = check_presets.deck(bin_dir, examples_dir=copy, preset=preset, binSoilDepth=DEEPER_BIN)
+        lines = check_presets.deck(bin_dir, examples_dir=copy, preset=preset)
         decktest.require(built(bin_dir) == expected, "preset %s: bin built with K_n %g N/m (expected %g)%s"
                          % (preset, built(bin_dir), expected, "" if preset != "quick" else ": " + next(
                              (l for l in lines if l.startswith("ballNormalStiffness ")), "no line")))
