@@ -120,7 +120,7 @@ def calibrate_rounds(soil, target, summary, shear_runs, options):
             break
         stiffness = draught_round(soil, number, target, variables, stiffness or start_stiffness(soil, options),
                                   summary, stage, options)
-        variables = dict(variables, ballNormalStiffness=draught_stage.STIFFNESS_FORMAT % stiffness)
+        variables = dict(variables, ballNormalStiffness=draught_stage.stiffness_text(stiffness))
         complete = (number, stiffness, summary["draught"], variables)
     else:
         if options.stage == "both":
@@ -144,7 +144,7 @@ def calibrate_soil(soil, target, options):
             summary["rounds"].append({})
             stiffness = draught_round(soil, 1, target, variables, start_stiffness(soil, options), summary,
                                       summary["rounds"][0], options)
-            variables = dict(variables, ballNormalStiffness=draught_stage.STIFFNESS_FORMAT % stiffness)
+            variables = dict(variables, ballNormalStiffness=draught_stage.stiffness_text(stiffness))
             complete = (1, stiffness, summary["draught"], variables)
             if options.shear_check:
                 try:

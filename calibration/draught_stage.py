@@ -41,8 +41,10 @@ class CalibrationError(soil_tools.SoilError):
         super().__init__(message, soil_tools.RUN_FAILURE)
 
 
-# K_n (N/m) as the runs are given it and keyed by; calibrated.in carries the same text.
-STIFFNESS_FORMAT = "%.6e"
+def stiffness_text(stiffness):
+    """K_n (N/m) as the runs are given it and keyed by; calibrated.in carries the same text,
+    so that a deck reading it runs the very K_n the calibration ran."""
+    return "%.6e" % stiffness
 
 
 def seeds(count, first=DECK_SEED):
@@ -51,7 +53,7 @@ def seeds(count, first=DECK_SEED):
 
 
 def cache_key(soil, stiffness, settings, seed=DECK_SEED):
-    text = json.dumps({"soil": soil, "ballNormalStiffness": STIFFNESS_FORMAT % stiffness, "particleSeed": seed,
+    text = json.dumps({"soil": soil, "ballNormalStiffness": stiffness_text(stiffness), "particleSeed": seed,
                        "settings": settings}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -85,7 +87,7 @@ class DraughtRuns:
         if os.path.exists(path):
             with open(path) as handle:
                 return dict(json.load(handle), cached=True)
-        variables = dict(self.variables, ballNormalStiffness=STIFFNESS_FORMAT % stiffness, particleSeed=str(seed))
+        variables = dict(self.variables, ballNormalStiffness=stiffness_text(stiffness), particleSeed=str(seed))
         started = time.time()
         try:
             case = run_tillage.run_case(self.soil, variables, ranks=self.options.ranks,

@@ -48,7 +48,8 @@ def write_outputs(summaries, options):
         for number, runs, r in draught_records(summary):
             rows.append([summary["soil"], number, options.preset, runs.variables.get("ballFrictionCoefficient", ""),
                          runs.variables.get("rollingFrictionCoefficient", ""),
-                         runs.variables.get("bondStrengthScale", ""), stiffness_text(r["ballNormalStiffness_N_m"]),
+                         runs.variables.get("bondStrengthScale", ""),
+                         draught_stage.stiffness_text(r["ballNormalStiffness_N_m"]),
                          r.get("particleSeed", ""), "%.4f" % r["draught_mean_N"], "%.4f" % r["draught_std_N"],
                          "%.4f" % summary["target"], "%.1f" % r["wall_time_s"], int(r["cached"])])
     soil_tools.write_csv(paths["runs_csv"], ["soil", "round", "preset", "ballFrictionCoefficient",
@@ -86,12 +87,6 @@ def write_outputs(summaries, options):
     return paths
 
 
-def stiffness_text(stiffness):
-    """K_n (N/m) as the runs are given it (draught_stage.py), so that a deck reading it runs
-    the very K_n the calibration ran."""
-    return draught_stage.STIFFNESS_FORMAT % stiffness
-
-
 def read_calibrated(path):
     """{preset: (K_n text, its comment line)} of a calibrated.in."""
     found, comment = {}, ""
@@ -119,7 +114,8 @@ def write_calibrated(summaries, options):
         entries = read_calibrated(committed)
         found = s["search"]
         records = [r for _, _, r in draught_records(s)]
-        entries[options.preset] = (stiffness_text(s["stiffness"]), "# %s: draught %.1f +- %.1f N (%d seeds) against the UEE's "
+        entries[options.preset] = (draught_stage.stiffness_text(s["stiffness"]),
+                                   "# %s: draught %.1f +- %.1f N (%d seeds) against the UEE's "
                                    "%.1f N; runs of %s, build %s" % (
                                        options.preset, found["draught"], found["standard_error"],
                                        len(found["points"][found["stiffness"]]), s["target"],

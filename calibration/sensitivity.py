@@ -104,9 +104,9 @@ def centre_values(soil, options, stiffness):
 
 def overrides(values, stiffness, options):
     """The deck overrides that set `values` (name -> value) at K_n = stiffness."""
-    variables = dict(options.var, ballNormalStiffness=draught_stage.STIFFNESS_FORMAT % stiffness)
+    variables = dict(options.var, ballNormalStiffness=draught_stage.stiffness_text(stiffness))
     for name, value in values.items():
-        variables[name] = "%.6g" % value if name != "ballNormalStiffness" else draught_stage.STIFFNESS_FORMAT % value
+        variables[name] = "%.6g" % value if name != "ballNormalStiffness" else draught_stage.stiffness_text(value)
         if name == "rollingFrictionCoefficient" and value > 0 and "rollingFriction" not in variables:
             variables["rollingFriction"] = options.rolling_model
     return variables

@@ -40,7 +40,7 @@ def examples_copy(workdir):
 
 def write_quick(copy, workdir):
     """calibrate.py's writer, as --publish runs it, with the examples at the copy."""
-    # Seven significant digits, as the calibration's runs are given K_n (draught_stage.STIFFNESS_FORMAT):
+    # Seven significant digits, as the calibration's runs are given K_n (draught_stage.stiffness_text):
     # a deck reading calibrated.in runs the K_n the calibration ran, not a rounded neighbour.
     summary = {"soil": "coarse", "stiffness": 2345.6789, "calibrated": True, "target": 472.3, "rounds": [],
                "search": {"draught": 470.0, "standard_error": 5.0, "stiffness": 2345.6789,
