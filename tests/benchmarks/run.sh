@@ -3,7 +3,7 @@
 # The benchmarks of the bond hot path and the tillage cut (tests/README.md):
 # installs what is missing, builds, makes the bed's data file once, then runs
 # every configuration interleaved. Arguments go to run_benchmarks.py
-# (--rounds N, --steps N, --only block,bed,cut, ...).
+# (--rounds N, --steps N, --only block,bed,push,cut, ...).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 build="${SOIL_BUILD_DIR:-$root/build}"

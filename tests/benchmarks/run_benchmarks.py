@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-2.0-or-later
 """Cost of the parallel bond and of the tillage cut, measured in interleaved rounds.
 
-    python3 tests/benchmarks/run_benchmarks.py [--rounds 3] [--steps 1000] [--only kernel,block,bed,cut,weak]
+    python3 tests/benchmarks/run_benchmarks.py [--rounds 3] [--steps 1000] [--only kernel,block,bed,push,cut,weak]
         [--launcher build/liggghts-soil] [--stock /usr/bin/liggghts] [--bed-data FILE] [--csv FILE]
 
 Every configuration runs once per round, all of them in turn, so a drift of the
@@ -26,6 +26,8 @@ REPO = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(REPO, "examples"))
 from soil_tools import LOOP_LINE as LOOP  # noqa: E402  (examples/soil_tools.py)
 BONDS = re.compile(r"^bonds: (\S+) intact")
+BONDS_AT_END = re.compile(r"^bonds at the end: (\S+) intact")
+BUILDS = re.compile(r"^Neighbor list builds = (\d+)")
 
 # (scene, name, entry point, cohesion model, bonded)
 DECK_CONFIGURATIONS = [
@@ -35,11 +37,14 @@ DECK_CONFIGURATIONS = [
     ("bonded", "soil", "parallel_bond", 1),
     ("bonded, bending and twisting off", "soil", "parallel_bond bending off twisting off", 1),
 ]
-SCENE_DECKS = {"block": "bond_cost.in", "bed": "bed_cost.in"}
+SCENE_DECKS = {"block": "bond_cost.in", "bed": "bed_cost.in", "push": "bed_cost.in"}
+# The push scene: the bed driven by a piston at this speed (bed_cost.in, pistonSpeed).
+PISTON_SPEED = "1.0"
 
 
 def run_deck(command, workdir):
-    """Loop time (s), steps, atoms of the timed (last) run, and the intact bonds printed."""
+    """Loop time (s), steps, atoms and neighbour-list builds of the timed (last) run, and the
+    intact bonds printed before it (and after it, where bonds break)."""
     proc = subprocess.run(command, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                           encoding="utf-8", errors="replace")
     lines = proc.stdout.splitlines()
@@ -48,10 +53,14 @@ def run_deck(command, workdir):
     if proc.returncode != 0 or not loops:
         sys.exit("run_benchmarks.py: %s failed (exit %d):\n%s"
                  % (" ".join(command), proc.returncode, "\n".join(lines[-15:])))
-    bonds = [float(m.group(1)) for m in (BONDS.match(line) for line in lines) if m]
+    def printed(pattern):
+        found = [float(m.group(1)) for m in (pattern.match(line) for line in lines) if m]
+        return found[-1] if found else 0.0
     last = loops[-1]
+    bonds = printed(BONDS)
     return {"loop_s": float(last.group(1)), "ranks": int(last.group(2)), "steps": int(last.group(3)),
-            "atoms": int(last.group(4)), "bonds": bonds[-1] if bonds else 0.0}
+            "atoms": int(last.group(4)), "bonds": bonds, "bonds_at_end": printed(BONDS_AT_END) or bonds,
+            "builds": int(printed(BUILDS))}
 
 
 def deck_command(args, scene, entry, cohesion, bonded):
@@ -59,8 +68,10 @@ def deck_command(args, scene, entry, cohesion, bonded):
     command = [binary, "-in", os.path.join(HERE, SCENE_DECKS[scene]), "-log", "none",
                "-var", "cohesionModel", cohesion, "-var", "bonded", str(bonded),
                "-var", "benchmarkSteps", str(args.steps)]
-    if scene == "bed":
+    if scene in ("bed", "push"):
         command += ["-var", "bedData", args.bed_data]
+    if scene == "push":
+        command += ["-var", "pistonSpeed", PISTON_SPEED]
     return command
 
 
@@ -116,7 +127,7 @@ def configurations(args):
         batches, one_by_one = kernel_runners(args)
         chosen.append(("kernel", "bond kernel alone, in batches (the adapter's path)", batches))
         chosen.append(("kernel", "bond kernel alone, one bond at a time", one_by_one))
-    for scene in ("block", "bed"):
+    for scene in ("block", "bed", "push"):
         if scene in args.only:
             for label, entry, cohesion, bonded in DECK_CONFIGURATIONS:
                 command = deck_command(args, scene, entry, cohesion, bonded)
@@ -143,7 +154,8 @@ def summarise(samples):
         rows.append({"scene": scene, "configuration": label, "rounds": len(runs), "median_loop_s": median,
                      "min_loop_s": min(r["loop_s"] for r in runs), "max_loop_s": max(r["loop_s"] for r in runs),
                      "steps": runs[0]["steps"], "atoms": runs[0]["atoms"], "ranks": runs[0]["ranks"],
-                     "bonds": runs[0]["bonds"]})
+                     "bonds": runs[0]["bonds"], "bonds_at_end": runs[0].get("bonds_at_end", runs[0]["bonds"]),
+                     "neighbor_builds": runs[0].get("builds", "")})
     by_key = {(row["scene"], row["configuration"]): row for row in rows}
     for row in rows:
         stock = by_key.get((row["scene"], "stock unbonded"))
@@ -153,8 +165,10 @@ def summarise(samples):
         if row["scene"] == "kernel":
             row["ns_per_bond_step"] = row["median_loop_s"] * 1e9
         elif row["bonds"] > 0 and unbonded:
+            # Where bonds break (push), per bond intact on average: the mean of start and end.
+            intact = 0.5 * (row["bonds"] + row["bonds_at_end"])
             row["ns_per_bond_step"] = ((row["median_loop_s"] - unbonded["median_loop_s"]) /
-                                       (row["bonds"] * row["steps"]) * 1e9)
+                                       (intact * row["steps"]) * 1e9)
         row["particle_steps_per_s_per_rank"] = (row["atoms"] * row["steps"] / row["median_loop_s"] /
                                                 row["ranks"]) if row["atoms"] else float("nan")
     one_rank = by_key.get(("cut", "coarse cut, 1 rank"))
@@ -186,10 +200,11 @@ def print_table(rows, load):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds (>= 1, default 3)")
-    parser.add_argument("--steps", type=int, default=1000, help="timed steps of the block and bed (default 1000)")
-    parser.add_argument("--only", default="kernel,block,bed,cut",
-                        help="comma-separated scenes: kernel, block, bed, cut, weak "
-                             "(default kernel,block,bed,cut)")
+    parser.add_argument("--steps", type=int, default=1000,
+                        help="timed steps of the block, bed and push (default 1000)")
+    parser.add_argument("--only", default="kernel,block,bed,push,cut",
+                        help="comma-separated scenes: kernel, block, bed, push, cut, weak "
+                             "(default kernel,block,bed,push,cut)")
     parser.add_argument("--kernel-benchmark", default=os.path.join(REPO, "build", "soil-kernel-benchmark"))
     parser.add_argument("--launcher", default=os.path.join(REPO, "build", "liggghts-soil"))
     parser.add_argument("--stock", default="/usr/bin/liggghts", help="Debian's LIGGGHTS")
@@ -198,9 +213,9 @@ def main(argv=None):
     parser.add_argument("--csv", default=os.path.join(REPO, "build", "benchmarks", "benchmarks.csv"))
     args = parser.parse_args(argv)
     args.only = set(args.only.split(","))
-    if args.rounds < 1 or args.steps < 1 or not args.only <= {"kernel", "block", "bed", "cut", "weak"}:
-        parser.error("--rounds and --steps must be >= 1, --only a list of kernel, block, bed, cut, weak")
-    if "bed" in args.only and not os.path.exists(args.bed_data):
+    if args.rounds < 1 or args.steps < 1 or not args.only <= {"kernel", "block", "bed", "push", "cut", "weak"}:
+        parser.error("--rounds and --steps must be >= 1, --only a list of kernel, block, bed, push, cut, weak")
+    if args.only & {"bed", "push"} and not os.path.exists(args.bed_data):
         parser.error("no bed data file %s: make it with bed_make.in (run.sh does)" % args.bed_data)
     load = open("/proc/loadavg").read().split()[:3]
     workdir = tempfile.mkdtemp(prefix="soil-benchmarks-")
@@ -219,7 +234,7 @@ def main(argv=None):
     os.makedirs(os.path.dirname(os.path.abspath(args.csv)), exist_ok=True)
     with open(args.csv, "w", newline="") as handle:
         fields = ["scene", "configuration", "rounds", "median_loop_s", "min_loop_s", "max_loop_s", "steps",
-                  "atoms", "ranks", "bonds", "ratio_to_stock", "ns_per_bond_step",
+                  "atoms", "ranks", "bonds", "bonds_at_end", "neighbor_builds", "ratio_to_stock", "ns_per_bond_step",
                   "particle_steps_per_s_per_rank", "speedup_over_1_rank", "weak_scaling_efficiency"]
         writer = csv.DictWriter(handle, fieldnames=fields, restval="")
         writer.writeheader()
