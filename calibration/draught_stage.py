@@ -29,8 +29,10 @@ PRIOR_RELATIVE_SLOPE = 0.35
 # neighbours cannot throw the search out of the range it knows.
 MAX_STEP = 1.5
 # A new candidate this close (relative, in K_n) to one already run is that one again,
-# with more seeds.
+# with more seeds, when the last miss was within NOISY_MISS standard errors (it may be the
+# seeds' noise); a larger miss is real and takes its step, however small.
 SAME_STIFFNESS = 0.05
+NOISY_MISS = 2.0
 DECK_SEED = 15485863  # the decks' particleSeed
 
 
@@ -80,13 +82,19 @@ class DraughtRuns:
         os.makedirs(self.cache_dir, exist_ok=True)
         self.results = {}  # (K_n, seed) -> record
 
-    def run_one(self, point):
+    def run_one(self, point, need=()):
+        """The record of a (K_n, seed) point: from the cache, or run. A cached record without
+        the fields in `need` (kept before records had them) gets them from the run again;
+        its own figures, wall time and date stay."""
         stiffness, seed = point
         key = cache_key(self.soil, stiffness, self.settings, seed)
         path = os.path.join(self.cache_dir, key + ".json")
+        cached = None
         if os.path.exists(path):
             with open(path) as handle:
-                return dict(json.load(handle), cached=True)
+                cached = json.load(handle)
+            if all(name in cached for name in need):
+                return dict(cached, cached=True)
         variables = dict(self.variables, ballNormalStiffness=stiffness_text(stiffness), particleSeed=str(seed))
         started = time.time()
         try:
@@ -97,21 +105,34 @@ class DraughtRuns:
                                         uee=self.options.uee, report=lambda *_: None)
         except soil_tools.SoilError as failure:
             raise CalibrationError("run at K_n = %g N/m, seed %d failed: %s" % (stiffness, seed, failure))
+        # What else the cut measured, for studies that judge a calibration on what it was not
+        # calibrated on (examples/calibrated_presets.py); None where the cut left no furrow.
+        response = case.get("soil_response", {})
         record = {"soil": self.soil, "ballNormalStiffness_N_m": stiffness, "particleSeed": seed,
                   "draught_mean_N": case["draught_mean_N"], "draught_std_N": case["draught_std_N"],
+                  "vertical_mean_N": case["vertical_mean_N"], "furrow_width_m": response.get("furrow_width_m"),
+                  "rupture_distance_m": response.get("rupture_distance_m"), "particles": case["particles"],
                   "wall_time_s": time.time() - started, "build": self.settings["build"][:12],
                   "finished": datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")}
         if not (record["draught_mean_N"] > 0 and math.isfinite(record["draught_mean_N"])):
             raise CalibrationError("run at K_n = %g N/m gave draught %r" % (stiffness, record["draught_mean_N"]))
+        if cached is not None:
+            if abs(record["draught_mean_N"] - cached["draught_mean_N"]) > 1e-9 * cached["draught_mean_N"]:
+                raise CalibrationError("run at K_n = %g N/m, seed %d again: draught %.6f N, cached %.6f N: the "
+                                       "build or decks are not those of the cache record %s"
+                                       % (stiffness, seed, record["draught_mean_N"], cached["draught_mean_N"], path))
+            record = dict(cached, **{name: record[name] for name in record if name not in cached},
+                          fields_added=record["finished"])
         with open(path, "w") as handle:
             json.dump(record, handle, indent=1)
         return dict(record, cached=False)
 
-    def evaluate(self, points):
-        """Draughts (N) of (K_n, seed) points, the new ones options.jobs at a time."""
-        todo = [p for p in points if p not in self.results]
+    def evaluate(self, points, need=()):
+        """Draughts (N) of (K_n, seed) points, the new ones options.jobs at a time; `need`:
+        record fields a point's record must have (DraughtRuns.run_one)."""
+        todo = [p for p in points if p not in self.results or not all(n in self.results[p] for n in need)]
         with concurrent.futures.ThreadPoolExecutor(max_workers=self.options.jobs) as pool:
-            for point, record in zip(todo, pool.map(self.run_one, todo)):
+            for point, record in zip(todo, pool.map(lambda p: self.run_one(p, need), todo)):
                 self.results[point] = record
                 print("  %s: K_n = %9.4g N/m, seed %d -> draught %8.2f N (window std %.2f)%s"
                       % (self.soil, point[0], point[1], record["draught_mean_N"], record["draught_std_N"],
@@ -153,15 +174,17 @@ def search_stiffness(evaluate, target, start, bracket, seed_count, max_rounds, t
     pooled over every stiffness run so far (or within tolerance x target, if larger);
     otherwise it takes a Newton step on ln K_n with the local slope (local_slope), at
     most MAX_STEP e-folds, clamped to the bracket. A candidate within SAME_STIFFNESS of
-    one already run is that one with seed_count more seeds. Returns a dict: stiffness,
+    one already run is that one with seed_count more seeds, if the last miss was within
+    NOISY_MISS standard errors. Returns a dict: stiffness,
     draught, standard_error, spread, slope, rounds, points ({K_n: [draughts]}), outcome;
     a CalibrationError where the bracket's end is reached with the target beyond it, or
     after max_rounds."""
     low, high = math.log(bracket[0]), math.log(bracket[1])
-    points, used = {}, {}
+    points, used, noisy = {}, {}, True
     candidate = min(bracket[1], max(bracket[0], start))
     for number in range(1, max_rounds + 1):
-        stiffness = next((k for k in points if abs(k / candidate - 1) <= SAME_STIFFNESS), candidate)
+        near = [k for k in points if abs(k / candidate - 1) <= SAME_STIFFNESS] if noisy else []
+        stiffness = near[0] if near else candidate
         first = used.get(stiffness, 0)
         batch = [(stiffness, seed) for seed in seeds(first + seed_count)[first:]]
         points.setdefault(stiffness, []).extend(evaluate(batch))
@@ -182,6 +205,7 @@ def search_stiffness(evaluate, target, start, bracket, seed_count, max_rounds, t
                                  % ("one standard error" if within_error else "the tolerance %g" % tolerance,
                                     len(draughts), number))
             return result
+        noisy = abs(mean - target) <= NOISY_MISS * error
         step = max(-MAX_STEP, min(MAX_STEP, (target - mean) / slope))
         next_k = min(high, max(low, math.log(stiffness) + step))
         if abs(next_k - math.log(stiffness)) < 1e-12:

@@ -717,8 +717,14 @@ def write_report(path, studies, options):
 
 
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    if "--calibrated" in argv:  # the calibrated presets' study, its own options
+        import calibrated_presets
+        return calibrated_presets.main([word for word in argv if word != "--calibrated"])
     parser = soil_tools.ArgumentParser(description=__doc__.split("\n\n")[0],
                                        formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--calibrated", action="store_true",
+                        help="the study of calibrated presets instead (examples/calibrated_presets.py; its options)")
     parser.add_argument("--soil", required=True, choices=SOILS + ("both",))
     parser.add_argument("--budget-minutes", type=float, default=90.0, help="for each soil (default 90)")
     parser.add_argument("--quick", action="store_true",

@@ -4,7 +4,9 @@
              the first candidate whose seeds' mean lies within one standard error
              (pooled seed spread / sqrt(n)) of the target and not before; its Newton
              steps use the prior slope first, then the fitted one; a candidate next
-             to one already run gets more seeds there; the bracket's end with the
+             to one already run gets more seeds there when the miss was within two
+             standard errors, and is run as a new candidate when the miss was larger
+             (the seeds agree closely); the bracket's end with the
              target beyond it is "no bracket"; the cache key differs for 1 and 2
              ranks, a launcher one byte longer and another seed, and repeats; --publish
              of a preset other than default writes into calibration/preset_<name>/;
@@ -81,6 +83,15 @@ def check_stopping():
                      "a candidate within %g of one already run is that one with the next seeds: %s"
                      % (draught_stage.SAME_STIFFNESS, near.calls[:2]))
     decktest.require(len(again["points"][first]) >= 4, "the stiffness then has %d seeds" % len(again["points"][first]))
+    # A miss of 10 standard errors whose Newton step is 3 %: a new candidate there, not more seeds.
+    close = Response(scatter=(0.5, -0.5, 0.5, -0.5, 0.5, -0.5))
+    close_target = close.a + close.b * math.log(5000.0) - 0.03 * draught_stage.PRIOR_RELATIVE_SLOPE * 400.0
+    stepped = draught_stage.search_stiffness(close, close_target, 5000.0, (1e3, 1e5), 2, 6)
+    second = close.calls[1][0][0]
+    decktest.require(0.0 < 1.0 - second / 5000.0 < draught_stage.SAME_STIFFNESS and
+                     stepped["outcome"].startswith("the target within one standard error"),
+                     "a real miss whose step is within %g: the step taken (K_n %.5g after 5000 N/m), then %s"
+                     % (draught_stage.SAME_STIFFNESS, second, stepped["outcome"]))
     try:
         draught_stage.search_stiffness(Response(), 2000.0, 6000.0, (1e3, 2e4), 2, 6)
         decktest.require(False, "a target above the bracket's draught is refused")

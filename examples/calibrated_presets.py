@@ -1,0 +1,376 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""What accuracy costs once calibrated (examples/ACCURACY.md, "Calibrated presets"):
+at each particle size the ball normal stiffness K_n is calibrated against the UEE by
+the paper's method (calibration/draught_stage.py), then the calibrated soil runs a
+validation set it was not calibrated on: the vertical force, the furrow width and the
+rupture distance of the calibrated cut, and the draught at rake 30 and 90 deg and at
+depth 0.075 m. Every size's values are compared with the finest size's, with seed
+error bars; the largest difference is the size's validation error, set against what
+the size costs.
+
+    python3 examples/calibrated_presets.py --soil coarse|fine|both [--budget-minutes M]
+        [--quick] [--seeds 2] [--jobs 2] [--ranks 1] [--output-dir DIR | --publish]
+
+(also `examples/accuracy_cost.py --calibrated ...`). Runs are cached with the
+calibration's (calibration/runs), so a study stopped by its budget resumes where it
+stopped, and a second call with every run cached only rewrites the files. Writes accuracy/calibrated_presets.csv, accuracy/<soil>_calibrated_error_vs_cost.png
+and the section "Calibrated presets" of ACCURACY.md into --output-dir (default
+examples/output/accuracy_report); --publish writes them into examples/."""
+import argparse
+import csv
+import math
+import os
+import statistics
+import sys
+import time
+
+EXAMPLES_DIR = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(EXAMPLES_DIR), "calibration"))
+import accuracy_cost  # noqa: E402  (examples/accuracy_cost.py: sizes and their stiffness scaling)
+import draught_stage  # noqa: E402  (calibration/draught_stage.py: the K_n stage and its runs)
+import run_tillage  # noqa: E402
+import soil_tools  # noqa: E402
+
+# d over the decks' 18 mm: 18, 27, 12 and 10.3 mm. The decks' size first (its calibration is
+# the committed one; the others start from its K_n*), the dearest last; the finest is the reference.
+SIZE_RATIOS = (1.0, 1.5, 2.0 / 3.0, 4.0 / 7.0)
+QUICK_RATIOS = (1.0, 0.8)  # of the reduced scene's 20 mm
+# The validation cases besides the calibrated cut: (label, deck input, value).
+CASES = (("rake 30 deg", "bladeRakeAngle", "30"), ("rake 90 deg", "bladeRakeAngle", "90"),
+         ("depth 0.075 m", "bladeDepth", "0.075"))
+# (quantity, unit, case or None for the calibrated cut, record field)
+QUANTITIES = (("vertical force", "N", None, "vertical_mean_N"),
+              ("furrow width", "m", None, "furrow_width_m"),
+              ("rupture distance", "m", None, "rupture_distance_m")) + tuple(
+    ("draught, " + label, "N", label, "draught_mean_N") for label, _, _ in CASES)
+SECTION = "## Calibrated presets"
+DEFAULT_OUTPUT = accuracy_cost.DEFAULT_OUTPUT
+CSV_FIELDS = ["soil", "diameter_m", "size_ratio", "quantity", "unit", "mean", "standard_error", "seeds",
+              "uee", "difference_percent", "difference_se_percent"]
+
+
+def size_variables(soil, ratio, quick):
+    """Deck inputs at d = ratio x the decks' size with the bulk stiffness kept (the bond
+    stiffnesses per area / ratio); none at the decks' own size, so that the default's
+    calibration runs are the committed calibration's. K_n is the search's."""
+    if ratio == 1.0:
+        return {}
+    base = accuracy_cost.REDUCED_DIAMETER if quick else accuracy_cost.DEFAULT_DIAMETER
+    inputs = accuracy_cost.size_scaled(soil, ratio * base, base)
+    del inputs["ballNormalStiffness"]
+    return inputs
+
+
+def start_stiffness(soil, ratio, known, options):
+    """The first K_n candidate at a size: `known`, a K_n* found at another size and given at
+    the decks' size, else the deck's K_n (as the calibration starts), times d / d_default
+    (the contact spring scales with d)."""
+    if known is None:
+        given, classes = run_tillage.case_inputs(soil, {}, options.ranks, options.quick)
+        known = float(run_tillage.effective_value(classes, given, "ballNormalStiffness"))
+    return known * ratio
+
+
+class SizeStudy:
+    """One soil at one particle size: its K_n calibration and its validation runs."""
+
+    def __init__(self, soil, ratio, options):
+        self.soil, self.ratio, self.options = soil, ratio, options
+        self.variables = size_variables(soil, ratio, options.quick)
+        base = accuracy_cost.REDUCED_DIAMETER if options.quick else accuracy_cost.DEFAULT_DIAMETER
+        self.diameter = ratio * base
+
+    def uee(self, variables):
+        given, classes = run_tillage.case_inputs(self.soil, variables, self.options.ranks, self.options.quick)
+        value = run_tillage.uee_draughts(soil_tools.find_tool("uee", self.options.uee), classes, given)["narrow"]
+        return value if isinstance(value, float) else None
+
+    def calibrate(self, known):
+        runs = draught_stage.DraughtRuns(self.soil, self.options, self.variables)
+        target = self.uee(self.variables)
+        if target is None:
+            raise soil_tools.SoilError("%s soil: no UEE draught for the calibrated cut" % self.soil)
+        start = start_stiffness(self.soil, self.ratio, known, self.options)
+        bracket = [1e3 * self.ratio, 1e5 * self.ratio]
+        print("%s soil, d = %.4g m: K_n from %.5g N/m against the UEE's %.2f N" % (self.soil, self.diameter, start,
+                                                                                 target), flush=True)
+        result = {"target": target, "runs": runs}
+        try:
+            result["search"] = draught_stage.search_stiffness(runs.evaluate, target, start, bracket,
+                                                              self.options.seeds, self.options.max_iterations)
+        except draught_stage.CalibrationError as failure:
+            result["failure"] = " / ".join(str(failure).splitlines())
+        result["calibration_wall_s"] = sum(r["wall_time_s"] for r in runs.results.values())
+        return result
+
+    def validate(self, calibration):
+        """{case or None: [records at K_n*]} and the UEE draught of each case."""
+        found = calibration["search"]
+        stiffness = found["stiffness"]
+        seeds = draught_stage.seeds(len(found["points"][stiffness]))
+        points = [(stiffness, seed) for seed in seeds]
+        need = ["particles"] + [q[3] for q in QUANTITIES]
+        cases = {None: (calibration["runs"], calibration["target"])}
+        for label, name, value in CASES:
+            variables = dict(self.variables, **{name: value})
+            cases[label] = (draught_stage.DraughtRuns(self.soil, self.options, variables), self.uee(variables))
+        records = {}
+        for label, (runs, uee) in cases.items():
+            print("%s soil, d = %.4g m: validation, %s" % (self.soil, self.diameter, label or "the calibrated cut"),
+                  flush=True)
+            runs.evaluate(points, need)
+            records[label] = ([runs.results[p] for p in points], uee)
+        return records
+
+
+def mean_and_error(values):
+    values = [v for v in values if v is not None]
+    if not values:
+        return None, None
+    error = statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else float("nan")
+    return statistics.mean(values), error
+
+
+def summarise(soil, ratio, diameter, calibration, records):
+    """The size's row: calibration, cost and every quantity's mean and standard error."""
+    row = {"soil": soil, "ratio": ratio, "diameter": diameter, "target": calibration["target"],
+           "calibration_wall_s": calibration["calibration_wall_s"], "failure": calibration.get("failure")}
+    found = calibration.get("search")
+    if found:
+        row.update(stiffness=found["stiffness"], stiffness_at_default=found["stiffness"] / ratio,
+                   draught=found["draught"], draught_se=found["standard_error"], outcome=found["outcome"],
+                   candidates=found["rounds"])
+    if records:
+        calibrated = records[None][0]
+        row["wall_s"] = statistics.mean(r["wall_time_s"] for r in calibrated)
+        row["particles"] = calibrated[0]["particles"]
+        row["quantities"] = {}
+        for name, unit, case, field in QUANTITIES:
+            values = [r.get(field) for r in records[case][0]]
+            mean, error = mean_and_error(values)
+            row["quantities"][name] = {"unit": unit, "mean": mean, "se": error, "seeds": len(values),
+                                       "uee": records[case][1] if field == "draught_mean_N" else None}
+    return row
+
+
+def compare(rows):
+    """The finest validated size is the reference; every quantity's difference from it (%)
+    with its standard error, and each size's validation error, the largest |difference|."""
+    validated = [r for r in rows if "quantities" in r]
+    if not validated:
+        return None
+    reference = min(validated, key=lambda r: r["diameter"])
+    for row in validated:
+        worst = 0.0
+        for name, q in row["quantities"].items():
+            ref = reference["quantities"][name]
+            if q["mean"] is None or ref["mean"] is None or ref["mean"] == 0:
+                q["difference"] = q["difference_se"] = None
+                continue
+            q["difference"] = 100.0 * (q["mean"] - ref["mean"]) / abs(ref["mean"])
+            q["difference_se"] = 100.0 * math.hypot(nan_zero(q["se"]), nan_zero(ref["se"])) / abs(ref["mean"])
+            worst = max(worst, abs(q["difference"]))
+        row["validation_error"] = None if row is reference else worst
+    return reference
+
+
+def nan_zero(value):
+    return 0.0 if value is None or not math.isfinite(value) else value
+
+
+def choose_presets(rows, reference):
+    """(preset, target, row or None): the cheapest size other than the reference whose
+    validation error is within the preset's target."""
+    chosen = []
+    for name, target in accuracy_cost.PRESET_TARGETS:
+        meeting = [r for r in rows if r.get("validation_error") is not None and
+                   r["validation_error"] <= 100.0 * target]
+        chosen.append((name, target, min(meeting, key=lambda r: r["wall_s"]) if meeting else None))
+    return chosen
+
+
+def run_soil(soil, options, deadline):
+    """Every size of a soil while the budget lasts, coarsest first; the rows."""
+    rows, last, known = [], None, None
+    for ratio in (QUICK_RATIOS if options.quick else SIZE_RATIOS):
+        size = SizeStudy(soil, ratio, options)
+        if last:
+            # A run costs about d^-4 (d^-3 particles, d^-1 steps): the size's calibration and
+            # validation from the last size's.
+            expected = (last["calibration_wall_s"] + 4 * last["wall_s"]) * (last["ratio"] / ratio) ** 4
+            if time.time() + expected / options.jobs > deadline:
+                print("%s soil, d = %.4g m: skipped, expected %.0f s of runs beyond the budget"
+                      % (soil, size.diameter, expected), flush=True)
+                rows.append({"soil": soil, "ratio": ratio, "diameter": size.diameter, "skipped": expected})
+                continue
+        calibration = size.calibrate(known)
+        records = size.validate(calibration) if "search" in calibration else None
+        rows.append(summarise(soil, ratio, size.diameter, calibration, records))
+        if records:
+            last = rows[-1]
+            known = known or last["stiffness_at_default"]
+    return rows
+
+
+def write_csv(path, rows):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=CSV_FIELDS)
+        writer.writeheader()
+        for row in (r for r in rows if "quantities" in r):
+            lines = [("K_n*", "N/m", row["stiffness"], None, None, None),
+                     ("K_n* at the default size", "N/m", row["stiffness_at_default"], None, None, None),
+                     ("calibrated draught", "N", row["draught"], row["draught_se"], None, row["target"]),
+                     ("wall time of a run", "s", row["wall_s"], None, None, None),
+                     ("calibration wall time", "s", row["calibration_wall_s"], None, None, None)]
+            lines = [line + (None, None) for line in lines]
+            lines += [(n, q["unit"], q["mean"], q["se"], q["seeds"], q["uee"], q.get("difference"),
+                       q.get("difference_se")) for n, q in row["quantities"].items()]
+            for name, unit, mean, error, seeds, uee, difference, difference_se in lines:
+                writer.writerow({"soil": row["soil"], "diameter_m": "%.6g" % row["diameter"],
+                                 "size_ratio": "%.6g" % row["ratio"], "quantity": name, "unit": unit,
+                                 "mean": number(mean), "standard_error": number(error), "seeds": seeds or "",
+                                 "uee": number(uee),
+                                 "difference_percent": number(difference),
+                                 "difference_se_percent": number(difference_se)})
+
+
+def number(value):
+    return "" if value is None or not math.isfinite(value) else "%.6g" % value
+
+
+def plot(soil, rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    shown = [r for r in rows if r.get("validation_error") is not None]
+    figure, axes = plt.subplots(figsize=(6.4, 4.4))
+    axes.plot([r["wall_s"] for r in shown], [r["validation_error"] for r in shown], "o-", color="tab:blue")
+    for r in shown:
+        axes.annotate("%.1f mm" % (1e3 * r["diameter"]), (r["wall_s"], r["validation_error"]),
+                      textcoords="offset points", xytext=(5, 5))
+    for name, target in accuracy_cost.PRESET_TARGETS:
+        axes.axhline(100 * target, color="grey", linestyle=":", linewidth=1)
+        axes.text(axes.get_xlim()[0], 100 * target, " %s %.0f %%" % (name, 100 * target), va="bottom", color="grey")
+    axes.set_xlabel("wall time of one calibrated cut (s)")
+    axes.set_ylabel("validation error against the finest size (%)")
+    axes.set_title("%s soil: calibrated sizes, largest validation difference" % soil)
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+
+
+def section_lines(soil_rows, options):
+    lines = [SECTION, "",
+             "`%s` (%s; every size's K_n calibrated against the UEE by the paper's method, then the "
+             "validation set at K_n*, %d seeds a point, %d job(s) of %d rank(s) side by side, so a wall time is "
+             "that of one run beside another)." % (soil_tools.repository_command(__file__, options.argv),
+                                                   time.strftime("%Y-%m-%d"), options.seeds, options.jobs,
+                                                   options.ranks), ""]
+    for soil, (rows, reference, chosen) in soil_rows.items():
+        lines += ["### %s soil" % soil.capitalize(), ""]
+        names = [q[0] for q in QUANTITIES]
+        lines += ["| d (mm) | K_n* (N/m; at the default size) | calibrated draught (N) | %s | validation error | run (s) | "
+                  "calibration (s) |" % " | ".join(names),
+                  "|" + "---|" * (len(names) + 6)]
+        for row in rows:
+            head = "| %.1f " % (1e3 * row["diameter"])
+            if "skipped" in row:
+                lines.append(head + "| not run: expected %.0f s of runs beyond the budget |" % row["skipped"])
+            elif "quantities" not in row:
+                lines.append(head + "| not calibrated: %s |" % row.get("failure"))
+            else:
+                cells = [quantity_cell(row["quantities"][n], row is reference) for n in names]
+                lines.append(head + "| %.4g (%.4g) | %.1f ± %.1f (UEE %.1f) | %s | %s | %.0f | %.0f |" % (
+                    row["stiffness"], row["stiffness_at_default"], row["draught"], row["draught_se"], row["target"],
+                    " | ".join(cells), "reference" if row is reference else "%.1f %%" % row["validation_error"],
+                    row["wall_s"], row["calibration_wall_s"]))
+        lines.append("")
+        for name, target, row in chosen:
+            lines.append("- %s (within %.0f %% of the finest): %s" % (
+                name, 100 * target, "d = %.1f mm, %.1f %%, %.0f s a run" % (
+                    1e3 * row["diameter"], row["validation_error"], row["wall_s"]) if row else
+                "no size of the study but the reference meets it"))
+        lines.append("")
+    return lines
+
+
+def quantity_cell(q, is_reference):
+    if q["mean"] is None:
+        return "not measured"
+    text = "%.4g ± %.2g" % (q["mean"], nan_zero(q["se"]))
+    if q["uee"] is not None:
+        text += " (UEE %.4g)" % q["uee"]
+    if not is_reference and q.get("difference") is not None:
+        text += ", %+.1f ± %.1f %%" % (q["difference"], q["difference_se"])
+    return text
+
+
+def write_section(path, lines):
+    """The section in ACCURACY.md replaced (up to the next second-level heading) or added."""
+    old = open(path).read().splitlines() if os.path.exists(path) else []
+    start = next((k for k, line in enumerate(old) if line.strip() == SECTION), None)
+    if start is None:
+        new = old + ([""] if old else []) + lines
+    else:
+        end = next((k for k in range(start + 1, len(old)) if old[k].startswith("## ")), len(old))
+        new = old[:start] + lines + old[end:]
+    with open(path, "w") as handle:
+        handle.write("\n".join(new).rstrip("\n") + "\n")
+
+
+def parse_arguments(argv):
+    parser = soil_tools.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    add = parser.add_argument
+    add("--soil", required=True, choices=accuracy_cost.SOILS + ("both",))
+    add("--budget-minutes", type=float, default=240.0, help="for each soil (default 240)")
+    add("--quick", action="store_true", help="the reduced scene at two sizes (the test of the pipeline)")
+    add("--seeds", type=int, default=2, help="particle seeds per point (>= 2, default 2)")
+    add("--jobs", type=int, default=2, help="DEM runs at once (default 2)")
+    add("--ranks", type=int, default=1, help="MPI ranks per run (default 1)")
+    add("--max-iterations", type=int, default=6, help="most K_n candidates per size (default 6)")
+    add("--launcher", default=None, help="liggghts-soil (default $SOIL_LAUNCHER, PATH, build/)")
+    add("--blade", default=None, help="soil-blade (default $SOIL_BLADE, PATH, build/)")
+    add("--uee", default=None, help="soil-uee (default $SOIL_UEE, PATH, build/)")
+    add("--cache-dir", default=os.path.join(os.path.dirname(EXAMPLES_DIR), "calibration", "runs"))
+    add("--output-dir", default=None, help="where accuracy/ and ACCURACY.md go (default examples/output/accuracy_report)")
+    add("--publish", action="store_true", help="write into examples/, replacing the committed section, CSV and plots")
+    options = parser.parse_args(argv)
+    if options.budget_minutes <= 0 or options.seeds < 2 or options.jobs < 1 or options.ranks < 1 or \
+            options.max_iterations < 1:
+        raise soil_tools.SoilError("--budget-minutes must be > 0, --seeds >= 2 (the stopping rule's), --jobs, "
+                                   "--ranks and --max-iterations >= 1")
+    if options.publish and options.quick:
+        raise soil_tools.SoilError("--publish with --quick would replace the shipped study with the pipeline check's")
+    options.output_dir = soil_tools.publish_folder(options.output_dir, DEFAULT_OUTPUT,
+                                                   EXAMPLES_DIR if options.publish else None)
+    # What draught_stage.DraughtRuns reads: runs at the decks' default preset, sizes set by inputs.
+    options.preset, options.reduced = "default", options.quick
+    options.argv = sys.argv[1:] if argv is None else argv
+    return options
+
+
+def main(argv=None):
+    options = parse_arguments(argv)
+    for tool, given in (("launcher", options.launcher), ("blade", options.blade), ("uee", options.uee)):
+        soil_tools.find_tool(tool, given)
+    folder = os.path.join(options.output_dir, "accuracy")
+    os.makedirs(folder, exist_ok=True)
+    results, all_rows = {}, []
+    for soil in (accuracy_cost.SOILS if options.soil == "both" else (options.soil,)):
+        rows = run_soil(soil, options, time.time() + 60.0 * options.budget_minutes)
+        reference = compare(rows)
+        results[soil] = (rows, reference, choose_presets(rows, reference))
+        all_rows += rows
+        if reference:
+            plot(soil, rows, os.path.join(folder, "%s_calibrated_error_vs_cost.png" % soil))
+    write_csv(os.path.join(folder, "calibrated_presets.csv"), all_rows)
+    write_section(os.path.join(options.output_dir, "ACCURACY.md"), section_lines(results, options))
+    print("wrote %s and %s" % (os.path.join(options.output_dir, "ACCURACY.md"), folder))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(soil_tools.run_main("calibrated_presets.py", main))

@@ -1,0 +1,87 @@
+# SPDX-License-Identifier: GPL-2.0-or-later
+"""examples/accuracy_cost.py --calibrated --quick: the calibrated presets' study on the
+reduced scene (two sizes, 20 and 16 mm), run from a fresh git clone of HEAD with the
+default folders. Each size's K_n is calibrated (the UEE target within the standard
+error of the calibrated draught, K_n* at the default size = K_n* x 20 mm / d), the validation set
+ran at K_n* (vertical force and draughts at rake 30 and 90 deg and depth 0.075 m,
+each beside its UEE), the coarser size's differences are those of its values from the
+finer one's, the section "Calibrated presets" of ACCURACY.md and the PNG are written
+into examples/output/accuracy_report, the clone's git status stays clean, --publish
+with --quick is refused (one line, exit 2), and a second call runs nothing."""
+import csv
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import decktest
+import fresh_clone
+
+
+def study(clone, *extra):
+    proc = subprocess.run([sys.executable, os.path.join(clone, "examples", "accuracy_cost.py"), "--calibrated",
+                           "--soil", "coarse", "--quick", "--launcher", os.environ["SOIL_LAUNCHER"]] + list(extra),
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8", timeout=1500, cwd=clone)
+    if extra:
+        return proc
+    decktest.require(proc.returncode == 0, "accuracy_cost.py --calibrated --quick runs (rc %d)%s"
+                     % (proc.returncode, "" if proc.returncode == 0 else ":\n" + proc.stdout[-3000:]))
+    return proc.stdout
+
+
+def value(rows, diameter, quantity, column="mean"):
+    found = [r for r in rows if r["diameter_m"] == diameter and r["quantity"] == quantity]
+    decktest.require(len(found) == 1, "one row of %s at d = %s m (%d)" % (quantity, diameter, len(found)))
+    return float(found[0][column]) if found[0][column] else None
+
+
+def test():
+    workdir = tempfile.mkdtemp(prefix="soil-calibrated-")
+    clone = fresh_clone.clone(workdir)
+    refused = study(clone, "--publish")
+    decktest.require(refused.returncode == 2 and refused.stdout.strip().splitlines() == [
+        "calibrated_presets.py: error: --publish with --quick would replace the shipped study with the pipeline "
+        "check's"], "--quick --publish: one line, exit 2 (%d: %s)" % (refused.returncode, refused.stdout.strip()))
+    first = study(clone)
+    folder = os.path.join(clone, "examples", "output", "accuracy_report")
+    table = os.path.join(folder, "accuracy", "calibrated_presets.csv")
+    for path in (table, os.path.join(folder, "ACCURACY.md"),
+                 os.path.join(folder, "accuracy", "coarse_calibrated_error_vs_cost.png")):
+        decktest.require(os.path.getsize(path) > 0, "%s written" % os.path.basename(path))
+    with open(table) as handle:
+        rows = list(csv.DictReader(handle))
+    decktest.require({r["diameter_m"] for r in rows} == {"0.02", "0.016"}, "both sizes in the table")
+    for d, ratio in (("0.02", 1.0), ("0.016", 0.8)):
+        draught, error = value(rows, d, "calibrated draught"), value(rows, d, "calibrated draught", "standard_error")
+        target = value(rows, d, "calibrated draught", "uee")
+        decktest.require(abs(draught - target) <= error, "d = %s m calibrated: %.2f +- %.2f N against the UEE's %.2f N"
+                         % (d, draught, error, target))
+        stiffness, at_default = value(rows, d, "K_n*"), value(rows, d, "K_n* at the default size")
+        decktest.require(stiffness > 0 and math.isclose(at_default, stiffness / ratio, rel_tol=1e-5),
+                         "d = %s m: K_n* %.5g N/m, %.5g N/m given at the decks' size" % (d, stiffness, at_default))
+        for quantity in ("vertical force", "draught, rake 30 deg", "draught, rake 90 deg", "draught, depth 0.075 m"):
+            decktest.require(value(rows, d, quantity) is not None and value(rows, d, quantity) != 0,
+                             "d = %s m: %s measured" % (d, quantity))
+        for quantity in ("draught, rake 30 deg", "draught, rake 90 deg", "draught, depth 0.075 m"):
+            decktest.require(value(rows, d, quantity, "uee") > 0, "d = %s m: the UEE beside %s" % (d, quantity))
+    for quantity in ("vertical force", "draught, rake 90 deg"):
+        coarse, fine = value(rows, "0.02", quantity), value(rows, "0.016", quantity)
+        decktest.require(value(rows, "0.016", quantity, "difference_percent") is None and math.isclose(
+            value(rows, "0.02", quantity, "difference_percent"), 100 * (coarse - fine) / abs(fine), rel_tol=1e-4,
+            abs_tol=1e-4), "%s: the 20 mm size's difference is from the 16 mm reference's value" % quantity)
+    with open(os.path.join(folder, "ACCURACY.md")) as handle:
+        report = handle.read()
+    decktest.require("## Calibrated presets" in report and "| 20.0 |" in report and "| 16.0 |" in report and
+                     "reference" in report, "ACCURACY.md has the section with both sizes")
+    decktest.require(" [cached]" not in first, "the first call ran every point")
+    fresh_clone.require_clean(clone, "accuracy_cost.py --calibrated --quick")
+    second = study(clone)
+    points = [line for line in second.splitlines() if " -> draught " in line]
+    decktest.require(points and all(line.endswith("[cached]") for line in points),
+                     "the second call reused every run (%d points)" % len(points))
+    decktest.cleanup(workdir)
+
+
+if __name__ == "__main__":
+    decktest.main(test)
