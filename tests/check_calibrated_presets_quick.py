@@ -41,7 +41,7 @@ def test():
     clone = fresh_clone.clone(workdir)
     refused = study(clone, "--publish")
     decktest.require(refused.returncode == 2 and refused.stdout.strip().splitlines() == [
-        "calibrated_presets.py: error: --publish with --quick would replace the shipped study with the pipeline "
+        "accuracy_cost.py: error: --publish with --quick would replace the shipped study with the pipeline "
         "check's"], "--quick --publish: one line, exit 2 (%d: %s)" % (refused.returncode, refused.stdout.strip()))
     first = study(clone)
     folder = os.path.join(clone, "examples", "output", "accuracy_report")
