@@ -165,7 +165,7 @@ def compare(rows):
         worst = 0.0
         for name, q in row["quantities"].items():
             ref = reference["quantities"][name]
-            if q["mean"] is None or ref["mean"] is None or ref["mean"] == 0:
+            if row is reference or q["mean"] is None or ref["mean"] is None or ref["mean"] == 0:
                 q["difference"] = q["difference_se"] = None
                 continue
             q["difference"] = 100.0 * (q["mean"] - ref["mean"]) / abs(ref["mean"])
