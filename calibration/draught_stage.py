@@ -12,6 +12,7 @@ import hashlib
 import json
 import math
 import os
+import re
 import sys
 import time
 
@@ -108,10 +109,12 @@ class DraughtRuns:
         # What else the cut measured, for studies that judge a calibration on what it was not
         # calibrated on (examples/calibrated_presets.py); None where the cut left no furrow.
         response = case.get("soil_response", {})
+        packing, bonds_per_particle = bin_structure(case["bin_dir"])
         record = {"soil": self.soil, "ballNormalStiffness_N_m": stiffness, "particleSeed": seed,
                   "draught_mean_N": case["draught_mean_N"], "draught_std_N": case["draught_std_N"],
                   "vertical_mean_N": case["vertical_mean_N"], "furrow_width_m": response.get("furrow_width_m"),
                   "rupture_distance_m": response.get("rupture_distance_m"), "particles": case["particles"],
+                  "core_packing": packing, "bonds_per_particle": bonds_per_particle,
                   "wall_time_s": time.time() - started, "build": self.settings["build"][:12],
                   "finished": datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC")}
         if not (record["draught_mean_N"] > 0 and math.isfinite(record["draught_mean_N"])):
@@ -138,6 +141,20 @@ class DraughtRuns:
                       % (self.soil, point[0], point[1], record["draught_mean_N"], record["draught_std_N"],
                          " [cached]" if record["cached"] else ""), flush=True)
         return [self.results[p]["draught_mean_N"] for p in points]
+
+
+def bin_structure(bin_dir):
+    """The settled bin's solid fraction in its core and its bonds per particle (2 x bonds /
+    particles), from what bin.in and bonding.in wrote; None where a line is missing."""
+    found = {}
+    patterns = {"packing": (os.path.join(bin_dir, "bin_state.in"), re.compile(r"^variable corePacking equal (\S+)$")),
+                "bonds": (os.path.join(bin_dir, "bin.log"), re.compile(r"^bonds: \S+ created, (\S+) per particle$"))}
+    for name, (path, pattern) in patterns.items():
+        with open(path) as handle:
+            matches = [pattern.match(line.strip()) for line in handle]
+        values = [float(m.group(1)) for m in matches if m]
+        found[name] = values[-1] if values else None
+    return found["packing"], found["bonds"]
 
 
 def pooled_spread(points):

@@ -44,7 +44,11 @@ QUANTITIES = (("vertical force", "N", None, "vertical_mean_N"),
               ("furrow width", "m", None, "furrow_width_m"),
               ("rupture distance", "m", None, "rupture_distance_m")) + tuple(
     ("draught, " + label, "N", label, "draught_mean_N") for label, _, _ in CASES)
+# The settled bin's structure at each size (not part of the validation error): what could
+# carry the size dependence. (quantity, record field)
+STRUCTURE = (("core solid fraction", "core_packing"), ("bonds per particle", "bonds_per_particle"))
 SECTION = "## Calibrated presets"
+STRUCTURE_COLUMNS = [name for name, _ in STRUCTURE] + ["bonds per area x d^2"]
 DEFAULT_OUTPUT = accuracy_cost.DEFAULT_OUTPUT
 CSV_FIELDS = ["soil", "diameter_m", "size_ratio", "quantity", "unit", "mean", "standard_error", "seeds",
               "uee", "difference_percent", "difference_se_percent"]
@@ -110,7 +114,7 @@ class SizeStudy:
         stiffness = found["stiffness"]
         seeds = draught_stage.seeds(len(found["points"][stiffness]))
         points = [(stiffness, seed) for seed in seeds]
-        need = ["particles"] + [q[3] for q in QUANTITIES]
+        need = ["particles"] + [q[3] for q in QUANTITIES] + [field for _, field in STRUCTURE]
         cases = {None: (calibration["runs"], calibration["target"])}
         for label, name, value in CASES:
             variables = dict(self.variables, **{name: value})
@@ -145,6 +149,12 @@ def summarise(soil, ratio, diameter, calibration, records):
         calibrated = records[None][0]
         row["wall_s"] = statistics.mean(r["wall_time_s"] for r in calibrated)
         row["particles"] = calibrated[0]["particles"]
+        row["structure"] = {name: mean_and_error([r.get(field) for r in calibrated]) for name, field in STRUCTURE}
+        packing, bonds = (row["structure"][name][0] for name, _ in STRUCTURE)
+        # Bonds crossing a plane per unit area, times d^2: 3 phi Z_b / (2 pi) for isotropic
+        # bonds of length d (examples/README.md, "Calibrated presets").
+        row["structure"]["bonds per area x d^2"] = (3.0 * packing * bonds / (2.0 * math.pi), None) \
+            if packing is not None and bonds is not None else (None, None)
         row["quantities"] = {}
         for name, unit, case, field in QUANTITIES:
             values = [r.get(field) for r in records[case][0]]
@@ -224,6 +234,7 @@ def write_csv(path, rows):
                      ("calibrated draught", "N", row["draught"], row["draught_se"], None, row["target"]),
                      ("wall time of a run", "s", row["wall_s"], None, None, None),
                      ("calibration wall time", "s", row["calibration_wall_s"], None, None, None)]
+            lines += [(name, "-", mean, error, None, None) for name, (mean, error) in row["structure"].items()]
             lines = [line + (None, None) for line in lines]
             lines += [(n, q["unit"], q["mean"], q["se"], q["seeds"], q["uee"], q.get("difference"),
                        q.get("difference_se")) for n, q in row["quantities"].items()]
@@ -286,6 +297,11 @@ def section_lines(soil_rows, options):
                     row["stiffness"], row["stiffness_at_default"], row["draught"], row["draught_se"], row["target"],
                     " | ".join(cells), "reference" if row is reference else "%.1f %%" % row["validation_error"],
                     row["wall_s"], row["calibration_wall_s"]))
+        lines += ["", "| d (mm) | particles | %s |" % " | ".join(STRUCTURE_COLUMNS), "|" + "---|" * 5]
+        for row in (r for r in rows if "structure" in r):
+            lines.append("| %.1f | %d | %s |" % (1e3 * row["diameter"], row["particles"], " | ".join(
+                "not measured" if row["structure"][n][0] is None else "%.4g" % row["structure"][n][0]
+                for n in STRUCTURE_COLUMNS)))
         lines.append("")
         for name, target, row in chosen:
             lines.append("- %s (within %.0f %% of the finest): %s" % (

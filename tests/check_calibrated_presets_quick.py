@@ -4,7 +4,7 @@ reduced scene (two sizes, 20 and 16 mm), run from a fresh git clone of HEAD with
 default folders. Each size's K_n is calibrated (the UEE target within the standard
 error of the calibrated draught, K_n* at the default size = K_n* x 20 mm / d), the validation set
 ran at K_n* (vertical force and draughts at rake 30 and 90 deg and depth 0.075 m,
-each beside its UEE), the coarser size's differences are those of its values from the
+each beside its UEE; the bins' solid fraction and bonds per particle), the coarser size's differences are those of its values from the
 finer one's, the section "Calibrated presets" of ACCURACY.md and the PNG are written
 into examples/output/accuracy_report, the clone's git status stays clean, --publish
 with --quick is refused (one line, exit 2), and a second call runs nothing."""
@@ -65,6 +65,11 @@ def test():
                              "d = %s m: %s measured" % (d, quantity))
         for quantity in ("draught, rake 30 deg", "draught, rake 90 deg", "draught, depth 0.075 m"):
             decktest.require(value(rows, d, quantity, "uee") > 0, "d = %s m: the UEE beside %s" % (d, quantity))
+    for d in ("0.02", "0.016"):
+        packing, bonds = value(rows, d, "core solid fraction"), value(rows, d, "bonds per particle")
+        decktest.require(0.4 < packing < 0.75 and 2 < bonds < 12 and math.isclose(
+            value(rows, d, "bonds per area x d^2"), 3 * packing * bonds / (2 * math.pi), rel_tol=1e-4),
+            "d = %s m: the bins' solid fraction %.4f, %.3f bonds per particle, 3 phi Z / (2 pi)" % (d, packing, bonds))
     for quantity in ("vertical force", "draught, rake 90 deg"):
         coarse, fine = value(rows, "0.02", quantity), value(rows, "0.016", quantity)
         decktest.require(value(rows, "0.016", quantity, "difference_percent") is None and math.isclose(
