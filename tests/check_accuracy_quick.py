@@ -9,8 +9,6 @@ plots and presets.in untouched), --publish with --quick is refused (one line, ex
 import csv
 import math
 import os
-import subprocess
-import sys
 import tempfile
 
 import decktest
@@ -18,23 +16,16 @@ import fresh_clone
 
 
 def study(clone, *extra):
-    proc = subprocess.run([sys.executable, os.path.join(clone, "examples", "accuracy_cost.py"), "--soil", "coarse",
-                           "--quick", "--budget-minutes", "20", "--launcher", os.environ["SOIL_LAUNCHER"]] + list(extra),
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8", timeout=1500, cwd=clone)
-    if extra:
-        return proc
-    decktest.require(proc.returncode == 0, "accuracy_cost.py --quick runs (rc %d)%s"
-                     % (proc.returncode, "" if proc.returncode == 0 else ":\n" + proc.stdout[-3000:]))
-    return proc.stdout
+    proc = fresh_clone.run_study(clone, "accuracy_cost.py", ["--soil", "coarse", "--quick", "--budget-minutes", "20"] +
+                                 list(extra), None if extra else "accuracy_cost.py --quick")
+    return proc if extra else proc.stdout
 
 
 def test():
     workdir = tempfile.mkdtemp(prefix="soil-accuracy-")
     clone = fresh_clone.clone(workdir)
-    refused = study(clone, "--publish")
-    decktest.require(refused.returncode == 2 and refused.stdout.strip().splitlines() == [
-        "accuracy_cost.py: error: --publish with --quick would replace the shipped study and presets with the "
-        "pipeline check's"], "--quick --publish: one line, exit 2 (%d)" % refused.returncode)
+    fresh_clone.require_refused(study(clone, "--publish"), "accuracy_cost.py: error: --publish with --quick would "
+                                "replace the shipped study and presets with the pipeline check's", "--quick --publish")
     folder = os.path.join(clone, "examples", "output", "accuracy_report")
     cache = os.path.join(clone, "examples", "output", "accuracy")
     first = study(clone)

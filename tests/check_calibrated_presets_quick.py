@@ -11,8 +11,6 @@ with --quick is refused (one line, exit 2), and a second call runs nothing."""
 import csv
 import math
 import os
-import subprocess
-import sys
 import tempfile
 
 import decktest
@@ -20,14 +18,9 @@ import fresh_clone
 
 
 def study(clone, *extra):
-    proc = subprocess.run([sys.executable, os.path.join(clone, "examples", "accuracy_cost.py"), "--calibrated",
-                           "--soil", "coarse", "--quick", "--launcher", os.environ["SOIL_LAUNCHER"]] + list(extra),
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, encoding="utf-8", timeout=1500, cwd=clone)
-    if extra:
-        return proc
-    decktest.require(proc.returncode == 0, "accuracy_cost.py --calibrated --quick runs (rc %d)%s"
-                     % (proc.returncode, "" if proc.returncode == 0 else ":\n" + proc.stdout[-3000:]))
-    return proc.stdout
+    proc = fresh_clone.run_study(clone, "accuracy_cost.py", ["--calibrated", "--soil", "coarse", "--quick"] +
+                                 list(extra), None if extra else "accuracy_cost.py --calibrated --quick")
+    return proc if extra else proc.stdout
 
 
 def value(rows, diameter, quantity, column="mean"):
@@ -39,10 +32,8 @@ def value(rows, diameter, quantity, column="mean"):
 def test():
     workdir = tempfile.mkdtemp(prefix="soil-calibrated-")
     clone = fresh_clone.clone(workdir)
-    refused = study(clone, "--publish")
-    decktest.require(refused.returncode == 2 and refused.stdout.strip().splitlines() == [
-        "accuracy_cost.py: error: --publish with --quick would replace the shipped study with the pipeline "
-        "check's"], "--quick --publish: one line, exit 2 (%d: %s)" % (refused.returncode, refused.stdout.strip()))
+    fresh_clone.require_refused(study(clone, "--publish"), "accuracy_cost.py: error: --publish with --quick would "
+                                "replace the shipped study with the pipeline check's", "--quick --publish")
     first = study(clone)
     folder = os.path.join(clone, "examples", "output", "accuracy_report")
     table = os.path.join(folder, "accuracy", "calibrated_presets.csv")

@@ -17,7 +17,6 @@ import glob
 import math
 import os
 import subprocess
-import sys
 import tempfile
 
 import decktest

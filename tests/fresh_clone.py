@@ -5,6 +5,7 @@ stays clean). The tools come from the environment CTest sets (SOIL_LAUNCHER, ...
 since a clone has no build folder."""
 import os
 import subprocess
+import sys
 
 import decktest
 
@@ -32,3 +33,22 @@ def require_clean(folder, what):
     status = git(folder, "status", "--porcelain").strip()
     decktest.require(status == "", "%s left the clone's git status clean%s" % (what, "" if not status else
                                                                                 ":\n" + status))
+
+
+def run_study(clone, script, arguments, what, timeout=1500):
+    """Runs examples/<script> in the clone with `arguments` and the launcher CTest gave;
+    the process. `what` names it in the failure a nonzero exit status makes unless
+    `what` is None (a call expected to fail)."""
+    proc = subprocess.run([sys.executable, os.path.join(clone, "examples", script)] + list(arguments) +
+                          ["--launcher", os.environ["SOIL_LAUNCHER"]], stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, encoding="utf-8", timeout=timeout, cwd=clone)
+    if what is not None:
+        decktest.require(proc.returncode == 0, "%s runs (rc %d)%s" % (what, proc.returncode, "" if proc.returncode == 0
+                                                                      else ":\n" + proc.stdout[-3000:]))
+    return proc
+
+
+def require_refused(proc, line, what):
+    """A refused call: exit status 2 and the one line `line` on screen."""
+    decktest.require(proc.returncode == 2 and proc.stdout.strip().splitlines() == [line],
+                     "%s: one line, exit 2 (%d: %s)" % (what, proc.returncode, proc.stdout.strip()[-500:]))
