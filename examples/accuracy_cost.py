@@ -712,8 +712,27 @@ def write_report(path, studies, options):
               "their ball stiffness compares with the decks' as K_n·(18 mm/d_p) at 18 mm (the scaling of the "
               "presets). Until then the paper's calibrated K_n values (6e3 and 2e4 N/m) are read here as values "
               "at the decks' default size, which is an assumption, not a finding.", ""]
+    kept = calibrated_section(path)
     with open(path, "w") as handle:
         handle.write("\n".join(lines))
+    if kept:
+        import calibrated_presets
+        calibrated_presets.write_section(path, kept)
+
+
+def calibrated_section(path):
+    """The section "Calibrated presets" of an existing ACCURACY.md (another study writes it:
+    calibrated_presets.py), to be kept when this study rewrites the file; [] where none."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as handle:
+        old = handle.read().splitlines()
+    heading = "## Calibrated presets"
+    if heading not in old:
+        return []
+    start = old.index(heading)
+    end = next((k for k in range(start + 1, len(old)) if old[k].startswith("## ")), len(old))
+    return old[start:end]
 
 
 def main(argv=None):

@@ -324,14 +324,15 @@ def quantity_cell(q, is_reference):
 
 
 def write_section(path, lines):
-    """The section in ACCURACY.md replaced (up to the next second-level heading) or added."""
+    """The section in ACCURACY.md replaced (up to the next second-level heading) or added;
+    the rest of the file kept (accuracy_cost.py writes it, and keeps this section)."""
     old = open(path).read().splitlines() if os.path.exists(path) else []
-    start = next((k for k, line in enumerate(old) if line.strip() == SECTION), None)
-    if start is None:
+    kept = accuracy_cost.calibrated_section(path)
+    if not kept:
         new = old + ([""] if old else []) + lines
     else:
-        end = next((k for k in range(start + 1, len(old)) if old[k].startswith("## ")), len(old))
-        new = old[:start] + lines + old[end:]
+        start = old.index(SECTION)
+        new = old[:start] + lines + old[start + len(kept):]
     with open(path, "w") as handle:
         handle.write("\n".join(new).rstrip("\n") + "\n")
 

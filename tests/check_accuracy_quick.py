@@ -5,7 +5,8 @@ the default folders. The files are written into examples/output/accuracy_report,
 every number in them is finite, every run built its own bin (so its wall time is
 whole), the clone's git status stays clean (the committed ACCURACY.md, runs CSV,
 plots and presets.in untouched), --publish with --quick is refused (one line, exit
-2), and a second call reuses every cached run and runs nothing."""
+2), and a second call reuses every cached run and runs nothing, keeping the section
+"Calibrated presets" that accuracy_cost.py --calibrated writes into ACCURACY.md."""
 import csv
 import math
 import os
@@ -52,8 +53,16 @@ def test():
     left += [name for name in os.listdir(os.path.join(cache, "coarse")) if ".bins." in name]
     decktest.require(not left, "each run built its own bin and removed it, none shared or left (%s)" % left)
     fresh_clone.require_clean(clone, "accuracy_cost.py --quick")
+    report = os.path.join(folder, "ACCURACY.md")
+    with open(report, "a") as handle:  # as accuracy_cost.py --calibrated writes its section
+        handle.write("\n## Calibrated presets\n\nthe calibrated study's table\n")
     second = study(clone)
     decktest.require("3 runs, 0 new" in second, "the second call reused all three from the cache")
+    with open(report) as handle:
+        text = handle.read()
+    decktest.require(text.count("## Calibrated presets\n\nthe calibrated study's table") == 1 and
+                     "# Accuracy and cost of the tillage scene" in text,
+                     "the rewritten ACCURACY.md keeps the calibrated presets' section")
     decktest.cleanup(workdir)
 
 
