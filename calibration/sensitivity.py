@@ -203,8 +203,7 @@ def combination_rows(soil, options, stiffness, shear_runs, parameters, centre, s
     if measured and not result["within_range"]:
         verdict += ", which lies beyond the table's range (%.1f steps)" % result["largest_steps"]
     print("%s soil: draught, phi and c together: %s" % (soil, verdict), flush=True)
-    build = soil_tools.build_digest(soil_tools.find_tool("launcher", options.launcher))[:12]
-    return [row + [build] for row in rows]
+    return [row + [options.build] for row in rows]
 
 
 def main(argv=None):
@@ -250,6 +249,8 @@ def main(argv=None):
     given = dict(options.stiffness)
     for tool, path in (("launcher", options.launcher), ("blade", options.blade), ("uee", options.uee)):
         soil_tools.find_tool(tool, path)
+    # The build the combination's runs are of, for its rows (report.py compares it with the calibration's).
+    options.build = soil_tools.build_digest(soil_tools.find_tool("launcher", options.launcher))[:12]
     started, rows, combined = time.time(), [], []
     options.start = None  # calibrate.start_stiffness: the deck's K_n
     for soil in soils:

@@ -43,6 +43,7 @@ REDUCED_DIAMETER = 0.02
 RECORD_VERSION = 2  # of the cached run records: a new field is a new version
 ORDER_RANGE = (50, 400)  # orders p of the extrapolation searched, in hundredths
 PRESET_TARGETS = (("quick", 0.15), ("default", 0.05), ("converged", 0.02))
+CALIBRATED_SECTION = "## Calibrated presets"  # of ACCURACY.md, written by calibrated_presets.py
 # The knobs' runs get this share of the budget, the presets' check through the deck the rest.
 STUDY_SHARE = 0.85
 CALIBRATION_RUNS = os.path.join(os.path.dirname(EXAMPLES_DIR), "calibration", "calibration_runs.csv")
@@ -714,10 +715,7 @@ def write_report(path, studies, options):
               "at the decks' default size, which is an assumption, not a finding.", ""]
     kept = calibrated_section(path)
     with open(path, "w") as handle:
-        handle.write("\n".join(lines))
-    if kept:
-        import calibrated_presets
-        calibrated_presets.write_section(path, kept)
+        handle.write("\n".join(lines + ([""] + kept if kept else [])))
 
 
 def calibrated_section(path):
@@ -727,10 +725,9 @@ def calibrated_section(path):
         return []
     with open(path) as handle:
         old = handle.read().splitlines()
-    heading = "## Calibrated presets"
-    if heading not in old:
+    if CALIBRATED_SECTION not in old:
         return []
-    start = old.index(heading)
+    start = old.index(CALIBRATED_SECTION)
     end = next((k for k in range(start + 1, len(old)) if old[k].startswith("## ")), len(old))
     return old[start:end]
 

@@ -47,11 +47,16 @@ QUANTITIES = (("vertical force", "N", None, "vertical_mean_N"),
 # The settled bin's structure at each size (not part of the validation error): what could
 # carry the size dependence. (quantity, record field)
 STRUCTURE = (("core solid fraction", "core_packing"), ("bonds per particle", "bonds_per_particle"))
-SECTION = "## Calibrated presets"
+SECTION = accuracy_cost.CALIBRATED_SECTION
 STRUCTURE_COLUMNS = [name for name, _ in STRUCTURE] + ["bonds per area x d^2"]
 DEFAULT_OUTPUT = accuracy_cost.DEFAULT_OUTPUT
 CSV_FIELDS = ["soil", "diameter_m", "size_ratio", "quantity", "unit", "mean", "standard_error", "seeds",
               "uee", "difference_percent", "difference_se_percent"]
+
+
+def base_diameter(quick):
+    """d_0 (m): the decks' particle size, or the reduced scene's."""
+    return accuracy_cost.REDUCED_DIAMETER if quick else accuracy_cost.DEFAULT_DIAMETER
 
 
 def size_variables(soil, ratio, quick):
@@ -60,7 +65,7 @@ def size_variables(soil, ratio, quick):
     calibration runs are the committed calibration's. K_n is the search's."""
     if ratio == 1.0:
         return {}
-    base = accuracy_cost.REDUCED_DIAMETER if quick else accuracy_cost.DEFAULT_DIAMETER
+    base = base_diameter(quick)
     inputs = accuracy_cost.size_scaled(soil, ratio * base, base)
     del inputs["ballNormalStiffness"]
     return inputs
@@ -82,8 +87,7 @@ class SizeStudy:
     def __init__(self, soil, ratio, options):
         self.soil, self.ratio, self.options = soil, ratio, options
         self.variables = size_variables(soil, ratio, options.quick)
-        base = accuracy_cost.REDUCED_DIAMETER if options.quick else accuracy_cost.DEFAULT_DIAMETER
-        self.diameter = ratio * base
+        self.diameter = ratio * base_diameter(options.quick)
 
     def uee(self, variables):
         given, classes = run_tillage.case_inputs(self.soil, variables, self.options.ranks, self.options.quick)
@@ -189,7 +193,7 @@ def nan_zero(value):
     return 0.0 if value is None or not math.isfinite(value) else value
 
 
-def choose_presets(rows, reference):
+def choose_presets(rows):
     """(preset, target, row or None): the cheapest size other than the reference whose
     validation error is within the preset's target."""
     chosen = []
@@ -379,7 +383,7 @@ def main(argv=None):
     for soil in (accuracy_cost.SOILS if options.soil == "both" else (options.soil,)):
         rows = run_soil(soil, options, time.time() + 60.0 * options.budget_minutes)
         reference = compare(rows)
-        results[soil] = (rows, reference, choose_presets(rows, reference))
+        results[soil] = (rows, reference, choose_presets(rows))
         all_rows += rows
         if reference:
             plot(soil, rows, os.path.join(folder, "%s_calibrated_error_vs_cost.png" % soil))
