@@ -53,14 +53,14 @@ def run_deck(command, workdir):
     if proc.returncode != 0 or not loops:
         sys.exit("run_benchmarks.py: %s failed (exit %d):\n%s"
                  % (" ".join(command), proc.returncode, "\n".join(lines[-15:])))
-    def printed(pattern):
+    def printed(pattern, absent):
         found = [float(m.group(1)) for m in (pattern.match(line) for line in lines) if m]
-        return found[-1] if found else 0.0
+        return found[-1] if found else absent
     last = loops[-1]
-    bonds = printed(BONDS)
+    bonds = printed(BONDS, 0.0)
     return {"loop_s": float(last.group(1)), "ranks": int(last.group(2)), "steps": int(last.group(3)),
-            "atoms": int(last.group(4)), "bonds": bonds, "bonds_at_end": printed(BONDS_AT_END) or bonds,
-            "builds": int(printed(BUILDS))}
+            "atoms": int(last.group(4)), "bonds": bonds, "bonds_at_end": printed(BONDS_AT_END, bonds),
+            "builds": int(printed(BUILDS, 0))}
 
 
 def deck_command(args, scene, entry, cohesion, bonded):
