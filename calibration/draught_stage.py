@@ -83,13 +83,16 @@ class DraughtRuns:
         os.makedirs(self.cache_dir, exist_ok=True)
         self.results = {}  # (K_n, seed) -> record
 
+    def run_dir(self, point):
+        """The folder of a (K_n, seed) point's cut: its tillage.csv, snapshots and result.json."""
+        return os.path.join(self.cache_dir, cache_key(self.soil, point[0], self.settings, point[1]))
+
     def run_one(self, point, need=()):
         """The record of a (K_n, seed) point: from the cache, or run. A cached record without
         the fields in `need` (kept before records had them) gets them from the run again;
         its own figures, wall time and date stay."""
         stiffness, seed = point
-        key = cache_key(self.soil, stiffness, self.settings, seed)
-        path = os.path.join(self.cache_dir, key + ".json")
+        path = self.run_dir(point) + ".json"
         cached = None
         if os.path.exists(path):
             with open(path) as handle:
@@ -100,7 +103,7 @@ class DraughtRuns:
         started = time.time()
         try:
             case = run_tillage.run_case(self.soil, variables, ranks=self.options.ranks,
-                                        reduced=self.options.reduced, output_dir=os.path.join(self.cache_dir, key),
+                                        reduced=self.options.reduced, output_dir=self.run_dir(point),
                                         cache_dir=os.path.join(self.options.cache_dir, "bins"),
                                         launcher=self.options.launcher, blade=self.options.blade,
                                         uee=self.options.uee, report=lambda *_: None)

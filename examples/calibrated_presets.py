@@ -19,10 +19,12 @@ and the section "Calibrated presets" of ACCURACY.md into --output-dir (default
 examples/output/accuracy_report); --publish writes them into examples/."""
 import argparse
 import csv
+import json
 import math
 import os
 import statistics
 import sys
+import tempfile
 import time
 
 EXAMPLES_DIR = os.path.dirname(os.path.abspath(__file__))
@@ -30,6 +32,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(EXAMPLES_DIR), "calibration"))
 import accuracy_cost  # noqa: E402  (examples/accuracy_cost.py: sizes and their stiffness scaling)
 import draught_stage  # noqa: E402  (calibration/draught_stage.py: the K_n stage and its runs)
 import run_tillage  # noqa: E402
+import soil_response  # noqa: E402
 import soil_tools  # noqa: E402
 
 # d over the decks' 18 mm: 18, 27, 12 and 10.3 mm. The decks' size first (its calibration is
@@ -39,9 +42,12 @@ QUICK_RATIOS = (1.0, 0.8)  # of the reduced scene's 20 mm
 # The validation cases besides the calibrated cut: (label, deck input, value).
 CASES = (("rake 30 deg", "bladeRakeAngle", "30"), ("rake 90 deg", "bladeRakeAngle", "90"),
          ("depth 0.075 m", "bladeDepth", "0.075"))
+# The furrow width measured again on one grid for every size (furrow_width_on_grid): a
+# field of the records in memory, not of the cached records.
+GRID_FURROW = "furrow_width_grid_m"
 # (quantity, unit, case or None for the calibrated cut, record field)
 QUANTITIES = (("vertical force", "N", None, "vertical_mean_N"),
-              ("furrow width", "m", None, "furrow_width_m"),
+              ("furrow width", "m", None, GRID_FURROW),
               ("rupture distance", "m", None, "rupture_distance_m")) + tuple(
     ("draught, " + label, "N", label, "draught_mean_N") for label, _, _ in CASES)
 # The settled bin's structure at each size (not part of the validation error): what could
@@ -57,6 +63,33 @@ CSV_FIELDS = ["soil", "diameter_m", "size_ratio", "quantity", "unit", "mean", "s
 def base_diameter(quick):
     """d_0 (m): the decks' particle size, or the reduced scene's."""
     return accuracy_cost.REDUCED_DIAMETER if quick else accuracy_cost.DEFAULT_DIAMETER
+
+
+def furrow_cell(quick):
+    """The furrow profile's y cell (m) at every size: the study's largest d, so that no
+    cell is narrower than a particle (a cell without a particle reads as the floor)."""
+    return max(QUICK_RATIOS if quick else SIZE_RATIOS) * base_diameter(quick)
+
+
+def furrow_width_on_grid(runs, point, cell):
+    """The furrow width (m) of a cached cut measured again from its snapshots on y cells
+    of `cell` m, the furrow threshold SURFACE_DIAMETERS x cell (soil_response.FURROW_CELL_M);
+    the cut's own figure is on cells of its own d. None where the cut left no furrow."""
+    run_dir = runs.run_dir(point)
+    with open(os.path.join(run_dir, "result.json")) as handle:
+        result = json.load(handle)
+    result["broken_bonds_csv"] = os.path.join(run_dir, os.path.basename(result["broken_bonds_csv"]))
+    given, classes = run_tillage.case_inputs(runs.soil, result["variables"], result["ranks"], result["reduced"])
+    soil_response.FURROW_CELL_M = cell
+    try:
+        # Into a scratch folder: the cached cut keeps its own furrow files. The UEE's
+        # failure surface is not needed for the width.
+        with tempfile.TemporaryDirectory() as work:
+            os.symlink(os.path.join(run_dir, "soil_positions.dump"), os.path.join(work, "soil_positions.dump"))
+            run_tillage.soil_response(result, classes, given, {"narrow": "not used", "wide": "not used"}, work)
+    finally:
+        soil_response.FURROW_CELL_M = None
+    return result["soil_response"].get("furrow_width_m")
 
 
 def size_variables(soil, ratio, quick):
@@ -118,7 +151,8 @@ class SizeStudy:
         stiffness = found["stiffness"]
         seeds = draught_stage.seeds(len(found["points"][stiffness]))
         points = [(stiffness, seed) for seed in seeds]
-        need = ["particles"] + [q[3] for q in QUANTITIES] + [field for _, field in STRUCTURE]
+        need = ["particles", "furrow_width_m"] + [q[3] for q in QUANTITIES if q[3] != GRID_FURROW] + \
+            [field for _, field in STRUCTURE]
         cases = {None: (calibration["runs"], calibration["target"])}
         for label, name, value in CASES:
             variables = dict(self.variables, **{name: value})
@@ -129,6 +163,9 @@ class SizeStudy:
                   flush=True)
             runs.evaluate(points, need)
             records[label] = ([runs.results[p] for p in points], uee)
+        cell = furrow_cell(self.options.quick)
+        for point, record in zip(points, records[None][0]):
+            record[GRID_FURROW] = furrow_width_on_grid(calibration["runs"], point, cell)
         return records
 
 
@@ -282,7 +319,11 @@ def section_lines(soil_rows, options):
              "validation set at K_n*, %d seeds a point, %d job(s) of %d rank(s) side by side, so a wall time is "
              "that of one run beside another)." % (soil_tools.repository_command(__file__, options.argv),
                                                    time.strftime("%Y-%m-%d"), options.seeds, options.jobs,
-                                                   options.ranks), ""]
+                                                   options.ranks),
+             "The furrow width is measured again from each calibrated cut's snapshots on one grid for every "
+             "size: y cells of %.0f mm (the study's largest d) and the furrow threshold %.2g × that "
+             "(`soil_response.py`, `FURROW_CELL_M`); each cut's own `furrow.csv` uses cells of its own d."
+             % (1e3 * furrow_cell(options.quick), soil_response.SURFACE_DIAMETERS), ""]
     for soil, (rows, reference, chosen) in soil_rows.items():
         lines += ["### %s soil" % soil.capitalize(), ""]
         names = [q[0] for q in QUANTITIES]

@@ -25,6 +25,10 @@ RUPTURE_RISE_DIAMETERS = 0.1   # failed soil ahead: surface risen by more than 0
                                # width (intact soil rises elastically by well under 0.03 d)
 RESTING_SPEED_FRACTION = 0.05  # resting soil: slower than 5% of the blade speed
 STATIONS = 5
+# The furrow profile's y cell (m); None: one particle diameter d, and the furrow threshold
+# SURFACE_DIAMETERS d. A study comparing particle sizes sets one cell for all of them, so
+# that the grid and the threshold in metres are the same at every size.
+FURROW_CELL_M = None
 LAYERS_PER_DEPTH = 5       # coloured layers of D/5 in the side section
 
 
@@ -182,7 +186,8 @@ def disturbed_area(snap, scene, moved, x_lo, x_hi):
 def furrow_stations(snap, scene):
     """Per station: the before/after surface profiles and the furrow metrics."""
     x_edges = station_edges(scene)
-    y_edges = cell_edges(-0.5 * scene.bin_width, 0.5 * scene.bin_width, scene.diameter)
+    cell = FURROW_CELL_M or scene.diameter
+    y_edges = cell_edges(-0.5 * scene.bin_width, 0.5 * scene.bin_width, cell)
     y_centres = 0.5 * (y_edges[1:] + y_edges[:-1])
     resting = np.linalg.norm(snap.velocity, axis=1) < RESTING_SPEED_FRACTION * scene.blade_speed
     before = surface_tops(snap.start, snap.radius, x_edges, y_edges)
@@ -192,7 +197,7 @@ def furrow_stations(snap, scene):
     for k in range(len(x_edges) - 1):
         row = {"station": k + 1, "x_m": 0.5 * (x_edges[k] + x_edges[k + 1])}
         row.update(furrow_metrics(y_centres, after[k] - before[k], 0.5 * scene.blade_width,
-                                  SURFACE_DIAMETERS * scene.diameter, 0.5 * scene.blade_depth))
+                                  SURFACE_DIAMETERS * cell, 0.5 * scene.blade_depth))
         row["disturbed_area_m2"] = disturbed_area(snap, scene, moved, x_edges[k], x_edges[k + 1])
         rows.append(row)
     return rows, y_centres, before, after

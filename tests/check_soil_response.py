@@ -7,7 +7,8 @@ exact to rounding:
     soil stacked 4 d high on ridges 5 d to each side: furrow width, depth and
     area, ridge heights, disturbed area (equal to the trench's), moved volume
     (the trench's), throws (lateral 5 d, heave 4 d, forward 0); an untouched
-    bed has none of them; a clod in the trench does not split the furrow;
+    bed has none of them; a clod in the trench does not split the furrow; on
+    cells of 2 d (FURROW_CELL_M) the trench reads 4 d wide, its edge cells whole;
   - a bed whose surface rises 2 d over three cells ahead of the final cutting
     edge, and one stray particle beyond a gap: the rupture distance ends at the
     raised run, not at the stray particle;
@@ -77,6 +78,18 @@ def check_trench():
         measured = [row[name] for row in rows]
         decktest.require(np.allclose(measured, value, rtol=1e-9, atol=1e-12),
                          "trench %s %.6g at every station (measured %s)" % (name, value, measured))
+    # On cells of 2 d (FURROW_CELL_M) the cells [-2 d, 0) and [0, 2 d) lie wholly in the trench;
+    # the cells holding its edges read the untouched column beside it (a cell's highest top).
+    soil_response.FURROW_CELL_M = 2 * D
+    try:
+        coarse, coarse_y, _, _ = soil_response.furrow_stations(snap, SCENE)
+    finally:
+        soil_response.FURROW_CELL_M = None
+    decktest.require(len(coarse_y) == NY // 2 and all(math.isclose(row["furrow_width_m"], 4 * D, rel_tol=1e-9) and
+                                                     math.isclose(row["furrow_depth_m"], 4 * D, rel_tol=1e-9)
+                                                     for row in coarse),
+                     "the trench on cells of 2 d: width 4 d, depth 4 d (%s)"
+                     % [(row["furrow_width_m"], row["furrow_depth_m"]) for row in coarse])
     stats = soil_response.throw_statistics(snap, SCENE)
     trench_volume = 6 * D * 4 * D * (SCENE.edge_x - SCENE.thickness - 0.5 * D)  # whole columns behind 0.24 m
     decktest.require(stats["moved_particles"] == moved and
