@@ -6,10 +6,13 @@ specimen; each specimen's c and phi the least-squares line through its own
 peaks; the reported c and phi the mean over the specimens with the 95%
 Student-t interval mean +- t(0.975, 1) s / sqrt(2), t(0.975, 1) = tan(0.475 pi);
 the box size printed as 6.0 particle diameters with the warning below 10;
-the CSV, PNG and table written. Bad input (one specimen, an unknown strength
+the CSV, PNG and table written, the table naming its density scaling; the
+default density scaling by the soil's cohesion (4 up to 2 kPa, 2 up to 10 kPa,
+1 above), a given one kept. Bad input (one specimen, an unknown strength
 rule) and a launcher that prints nothing end with a one-line message, exit
 2 and 1, no traceback. This checks the pipeline, not the soil: the small sample is
 too coarse for that."""
+import importlib.util
 import math
 import os
 import sys
@@ -43,6 +46,23 @@ def check_failures(out):
         decktest.require(code == status and lines[-1].startswith(expected) and
                          not any("Traceback" in line for line in lines),
                          "%s: exit %d (%d), no traceback, the message %r" % (" ".join(extra), status, code, lines[-1]))
+
+
+def check_default_scaling():
+    """Without --density-scaling, F follows the soil's cohesion (README.md, "The default F
+    follows the checks"); a given F stays."""
+    sys.path.insert(0, os.path.dirname(SCRIPT))  # its shear_box.py beside it, as when it runs
+    spec = importlib.util.spec_from_file_location("run_direct_shear", SCRIPT)
+    driver = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(driver)
+    for extra, factor in ((["--soil-cohesion", "2000"], 4.0), (["--soil-cohesion", "2000.5"], 2.0),
+                          (["--soil-cohesion", "10000"], 2.0), (["--soil-cohesion", "10000.5"], 1.0),
+                          (["--soil-cohesion", "10000", "--density-scaling", "3"], 3.0)):
+        args = driver.parse_arguments(extra)
+        decktest.require(args.density_scaling == factor and
+                         ("given" if "--density-scaling" in extra else "the default") in args.density_scaling_origin,
+                         "%s: density scaling %g (%s)" % (" ".join(extra), args.density_scaling,
+                                                          args.density_scaling_origin))
 
 
 def check_specimen_fits(peaks, specimens):
@@ -79,6 +99,7 @@ def check_interval(envelope, specimens):
 
 def test():
     out = tempfile.mkdtemp(prefix="soil-direct-shear-small-")
+    check_default_scaling()
     check_failures(out)
     code, lines = run_driver(out)
     print("\n".join(lines[-40:]))
@@ -102,6 +123,9 @@ def test():
     check_specimen_fits(peaks, specimens)
     envelope = {row["quantity"]: row for row in decktest.read_csv(os.path.join(out, "direct_shear_envelope.csv"))}
     check_interval(envelope, specimens)
+    with open(os.path.join(out, "direct_shear_table.txt")) as handle:
+        decktest.require("density scaling 4 (the default for c <= 2 kPa, checked at c = 2 kPa;" in handle.read(),
+                         "the table names the density scaling and why (the default of the 2 kPa soil)")
     decktest.require(abs(float(envelope["box_length_over_particle_diameter"]["dem"]) - 6.0) < 1e-9 and
                      int(envelope["specimens"]["dem"]) == 2,
                      "envelope file: 2 specimens, box 6.0 particle diameters across")

@@ -55,6 +55,12 @@ CONFIDENCE = 0.95          # of the interval of c and phi over the specimens
 # --rolling-friction names and LIGGGHTS' rolling_friction models.
 ROLLING_MODELS = {"none": "off", "cdt": "cdt", "epsd": "epsd", "epsd2": "epsd2", "epsd3": "epsd3"}
 
+# The density scalings checked to keep c and phi inside the unscaled test's 95 % intervals
+# (README.md, "Check of the scaling"): (the checked soil's cohesion (Pa), F), least cohesive
+# first. c rises with the shear's inertial number, so a soil takes the F of the least
+# cohesive check at least as cohesive as it; one more cohesive than every check, none.
+CHECKED_DENSITY_SCALING = ((2000.0, 4.0), (10000.0, 2.0))
+
 SETTLED_LINE = re.compile(r"^settled: t = (\S+) s, kinetic energy ratio (\S+)")
 TIME_STEP_LINE = re.compile(r"^time step (\S+) s = (\S+) x the critical step (\S+) s")
 LOADED_LINE = re.compile(r"^loaded: platen force (\S+) N \(target (\S+) N\), platen at (\S+) m")
@@ -86,9 +92,10 @@ def argument_parser():
                         help="uniform in d (1 +- s), or equal numbers of d (1 - s), d, d (1 + s) as the tillage bin")
     sample.add_argument("--particle-density", type=float, default=2650.0, help="(kg/m^3)")
     sample.add_argument("--local-damping", type=float, default=0.7, help="PFC local damping (-)")
-    run.add_argument("--density-scaling", type=float, default=4.0,
+    run.add_argument("--density-scaling", type=float,
                      help="F: particle density x F and gravity / F, so that every weight and force stays and the "
-                          "time step grows by sqrt(F) (quasi-static mass scaling, README.md; >= 1, default 4)")
+                          "time step grows by sqrt(F) (quasi-static mass scaling, README.md; >= 1; default by "
+                          "--soil-cohesion: 4 up to 2 kPa, 2 up to 10 kPa, 1 above)")
     run.add_argument("--time-step-fraction", type=float, default=0.5,
                      help="time step over the critical step of the smallest bonded pair, in (0, 1) (default 0.5)")
     add_bond_options(parser.add_argument_group("bonds (strengths from c and phi of the soil)"))
@@ -148,6 +155,9 @@ def parse_arguments(argv):
         args.particle_diameter = scene["particle_diameter"]
     if args.bond_shear_stiffness is None:
         args.bond_shear_stiffness = args.bond_stiffness
+    args.density_scaling_origin = "given"
+    if args.density_scaling is None:
+        args.density_scaling, args.density_scaling_origin = default_density_scaling(args.soil_cohesion)
     for name, value, valid, text in (
             ("--particle-diameter", args.particle_diameter, args.particle_diameter > 0, "> 0 m"),
             ("--particle-size-spread", args.particle_size_spread, 0 <= args.particle_size_spread < 0.5, "[0, 0.5)"),
@@ -165,6 +175,15 @@ def parse_arguments(argv):
     if len(args.normal_stresses) < 2 or min(args.normal_stresses) <= 0:
         raise SoilError("--normal-stresses: at least two positive normal stresses (Pa) are needed")
     return args
+
+
+def default_density_scaling(cohesion):
+    """F for a soil of cohesion c (Pa) and why: that of the least cohesive check at least as
+    cohesive (CHECKED_DENSITY_SCALING), else 1."""
+    for checked, factor in CHECKED_DENSITY_SCALING:
+        if cohesion <= checked:
+            return factor, "the default for c <= %g kPa, checked at c = %g kPa" % (checked / 1e3, checked / 1e3)
+    return 1.0, "the default for c above %g kPa, the most cohesive check" % (CHECKED_DENSITY_SCALING[-1][0] / 1e3)
 
 
 def scene_geometry(args):
@@ -519,11 +538,11 @@ def main(argv=None):
               % (scene_name, args.specimens, args.strength_rule, "before" if args.bond_before_loading else "after"),
               "particle friction %.3f, rolling friction %s (mu_r %.3g), contact k_n %.0f N/m, bond stiffness "
               "%.3g / %.3g Pa/m (normal / shear), bond strength scale %.4g, time step %.3g s (%g x critical), "
-              "density scaling %g (particle density %g kg/m^3, gravity %.4g m/s^2)"
+              "density scaling %g (%s; particle density %g kg/m^3, gravity %.4g m/s^2)"
               % (model["particleFriction"], args.rolling_friction, args.rolling_friction_coefficient,
                  model["contactNormalStiffness"], args.bond_stiffness, args.bond_shear_stiffness,
                  args.bond_strength_scale, time_step, args.time_step_fraction, args.density_scaling,
-                 model["particleDensity"], model["gravity"])] + box_lines
+                 args.density_scaling_origin, model["particleDensity"], model["gravity"])] + box_lines
     table = table_text(results, envelope, args, header, time.time() - started)
     with open(os.path.join(out, "direct_shear_table.txt"), "w") as handle:
         handle.write(table)
