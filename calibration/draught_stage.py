@@ -92,7 +92,8 @@ class DraughtRuns:
         the fields in `need` (kept before records had them) gets them from the run again;
         its own figures, wall time and date stay."""
         stiffness, seed = point
-        path = self.run_dir(point) + ".json"
+        run_dir = self.run_dir(point)
+        path = run_dir + ".json"
         cached = None
         if os.path.exists(path):
             with open(path) as handle:
@@ -103,7 +104,7 @@ class DraughtRuns:
         started = time.time()
         try:
             case = run_tillage.run_case(self.soil, variables, ranks=self.options.ranks,
-                                        reduced=self.options.reduced, output_dir=self.run_dir(point),
+                                        reduced=self.options.reduced, output_dir=run_dir,
                                         cache_dir=os.path.join(self.options.cache_dir, "bins"),
                                         launcher=self.options.launcher, blade=self.options.blade,
                                         uee=self.options.uee, report=lambda *_: None)

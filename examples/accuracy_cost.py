@@ -69,10 +69,15 @@ def size_scaled(soil, diameter, reference_diameter):
             "bondNormalStiffness": "%.6g" % bond, "bondShearStiffness": "%.6g" % bond}
 
 
+def base_diameter(quick):
+    """d_0 (m): the decks' particle size, or the reduced scene's."""
+    return REDUCED_DIAMETER if quick else DEFAULT_DIAMETER
+
+
 def study_plan(soil, quick):
     """(knob, knob value, inputs) for every point of the study in the order they
     run: what the map needs most first, so that a budget cuts the least needed."""
-    d0 = REDUCED_DIAMETER if quick else DEFAULT_DIAMETER
+    d0 = base_diameter(quick)
     base = size_scaled(soil, d0, d0)
 
     def size(scale):
@@ -358,7 +363,7 @@ def analyse(soil, records, skipped, identity):
     for row in rows:
         row["rel_error"] = abs(row["draught_N"] - ref) / ref
         row["rel_error_bar"] = math.hypot(row["error_N"], ref_error) / ref
-    default_value = REDUCED_DIAMETER if identity["quick"] else DEFAULT_DIAMETER
+    default_value = base_diameter(identity["quick"])
     defaults = [r for r in records if r["knob"] == "particleDiameter" and abs(r["value"] - default_value) < 1e-12]
     return {"soil": soil, "rows": rows, "reference_N": ref, "reference_error_N": ref_error,
             "reference_is_finest": not (extrapolation and not extrapolation["at_edge"]), "preset_checks": [],

@@ -60,15 +60,10 @@ CSV_FIELDS = ["soil", "diameter_m", "size_ratio", "quantity", "unit", "mean", "s
               "uee", "difference_percent", "difference_se_percent"]
 
 
-def base_diameter(quick):
-    """d_0 (m): the decks' particle size, or the reduced scene's."""
-    return accuracy_cost.REDUCED_DIAMETER if quick else accuracy_cost.DEFAULT_DIAMETER
-
-
 def furrow_cell(quick):
     """The furrow profile's y cell (m) at every size: the study's largest d, so that no
     cell is narrower than a particle (a cell without a particle reads as the floor)."""
-    return max(QUICK_RATIOS if quick else SIZE_RATIOS) * base_diameter(quick)
+    return max(QUICK_RATIOS if quick else SIZE_RATIOS) * accuracy_cost.base_diameter(quick)
 
 
 def furrow_width_on_grid(runs, point, cell):
@@ -98,7 +93,7 @@ def size_variables(soil, ratio, quick):
     calibration runs are the committed calibration's. K_n is the search's."""
     if ratio == 1.0:
         return {}
-    base = base_diameter(quick)
+    base = accuracy_cost.base_diameter(quick)
     inputs = accuracy_cost.size_scaled(soil, ratio * base, base)
     del inputs["ballNormalStiffness"]
     return inputs
@@ -120,7 +115,7 @@ class SizeStudy:
     def __init__(self, soil, ratio, options):
         self.soil, self.ratio, self.options = soil, ratio, options
         self.variables = size_variables(soil, ratio, options.quick)
-        self.diameter = ratio * base_diameter(options.quick)
+        self.diameter = ratio * accuracy_cost.base_diameter(options.quick)
 
     def uee(self, variables):
         given, classes = run_tillage.case_inputs(self.soil, variables, self.options.ranks, self.options.quick)
@@ -151,8 +146,7 @@ class SizeStudy:
         stiffness = found["stiffness"]
         seeds = draught_stage.seeds(len(found["points"][stiffness]))
         points = [(stiffness, seed) for seed in seeds]
-        need = ["particles", "furrow_width_m"] + [q[3] for q in QUANTITIES if q[3] != GRID_FURROW] + \
-            [field for _, field in STRUCTURE]
+        need = ["particles"] + [q[3] for q in QUANTITIES if q[3] != GRID_FURROW] + [field for _, field in STRUCTURE]
         cases = {None: (calibration["runs"], calibration["target"])}
         for label, name, value in CASES:
             variables = dict(self.variables, **{name: value})
