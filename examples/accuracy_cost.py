@@ -44,6 +44,9 @@ RECORD_VERSION = 2  # of the cached run records: a new field is a new version
 ORDER_RANGE = (50, 400)  # orders p of the extrapolation searched, in hundredths
 PRESET_TARGETS = (("quick", 0.15), ("default", 0.05), ("converged", 0.02))
 CALIBRATED_SECTION = "## Calibrated presets"  # of ACCURACY.md, written by calibrated_presets.py
+SIZE_DEPENDENCE_SECTION = "## What carries the size dependence"  # of ACCURACY.md, written by size_dependence.py
+# Sections of ACCURACY.md that other studies write: kept when this study rewrites the file.
+KEPT_SECTIONS = (CALIBRATED_SECTION, SIZE_DEPENDENCE_SECTION)
 # The knobs' runs get this share of the budget, the presets' check through the deck the rest.
 STUDY_SHARE = 0.85
 CALIBRATION_RUNS = os.path.join(os.path.dirname(EXAMPLES_DIR), "calibration", "calibration_runs.csv")
@@ -718,23 +721,47 @@ def write_report(path, studies, options):
               "their ball stiffness compares with the decks' as K_n·(18 mm/d_p) at 18 mm (the scaling of the "
               "presets). Until then the paper's calibrated K_n values (6e3 and 2e4 N/m) are read here as values "
               "at the decks' default size, which is an assumption, not a finding.", ""]
-    kept = calibrated_section(path)
+    kept = kept_sections(path)
     with open(path, "w") as handle:
         handle.write("\n".join(lines + ([""] + kept if kept else [])))
 
 
-def calibrated_section(path):
-    """The section "Calibrated presets" of an existing ACCURACY.md (another study writes it:
-    calibrated_presets.py), to be kept when this study rewrites the file; [] where none."""
+def file_lines(path):
     if not os.path.exists(path):
         return []
     with open(path) as handle:
-        old = handle.read().splitlines()
-    if CALIBRATED_SECTION not in old:
+        return handle.read().splitlines()
+
+
+def section(lines, heading):
+    """The section `heading` of a report's lines, up to the next second-level heading; []
+    where none."""
+    if heading not in lines:
         return []
-    start = old.index(CALIBRATED_SECTION)
-    end = next((k for k in range(start + 1, len(old)) if old[k].startswith("## ")), len(old))
-    return old[start:end]
+    start = lines.index(heading)
+    end = next((k for k in range(start + 1, len(lines)) if lines[k].startswith("## ")), len(lines))
+    return lines[start:end]
+
+
+def kept_sections(path):
+    """The sections of an existing ACCURACY.md that other studies write (KEPT_SECTIONS), to
+    be kept when this study rewrites the file; [] where none."""
+    old = file_lines(path)
+    return [line for heading in KEPT_SECTIONS for line in section(old, heading)]
+
+
+def replace_section(path, heading, lines):
+    """The section `heading` of the report at `path` replaced by `lines`, or added at its
+    end; the rest of the file kept (for the studies that write one section each)."""
+    old = file_lines(path)
+    kept = section(old, heading)
+    if kept:
+        start = old.index(heading)
+        new = old[:start] + lines + old[start + len(kept):]
+    else:
+        new = old + ([""] if old else []) + lines
+    with open(path, "w") as handle:
+        handle.write("\n".join(new).rstrip("\n") + "\n")
 
 
 def main(argv=None):

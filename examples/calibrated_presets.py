@@ -362,18 +362,38 @@ def quantity_cell(q, is_reference):
     return text
 
 
-def write_section(path, lines):
-    """The section in ACCURACY.md replaced (up to the next second-level heading) or added;
-    the rest of the file kept (accuracy_cost.py writes it, and keeps this section)."""
-    old = open(path).read().splitlines() if os.path.exists(path) else []
-    kept = accuracy_cost.calibrated_section(path)
-    if not kept:
-        new = old + ([""] if old else []) + lines
-    else:
-        start = old.index(SECTION)
-        new = old[:start] + lines + old[start + len(kept):]
-    with open(path, "w") as handle:
-        handle.write("\n".join(new).rstrip("\n") + "\n")
+def add_study_options(parser):
+    """The options of a study of cached calibration runs (this one and size_dependence.py)
+    beside --soil, --quick and its own."""
+    add = parser.add_argument
+    add("--seeds", type=int, default=2, help="particle seeds per point (>= 2, default 2)")
+    add("--jobs", type=int, default=2, help="DEM runs at once (default 2)")
+    add("--ranks", type=int, default=1, help="MPI ranks per run (default 1)")
+    add("--launcher", default=None, help="liggghts-soil (default $SOIL_LAUNCHER, PATH, build/)")
+    add("--blade", default=None, help="soil-blade (default $SOIL_BLADE, PATH, build/)")
+    add("--uee", default=None, help="soil-uee (default $SOIL_UEE, PATH, build/)")
+    add("--cache-dir", default=os.path.join(os.path.dirname(EXAMPLES_DIR), "calibration", "runs"))
+    add("--output-dir", default=None, help="where accuracy/ and ACCURACY.md go (default examples/output/accuracy_report)")
+    add("--publish", action="store_true", help="write into examples/, replacing the committed section, CSV and plots")
+
+
+def study_options(options, argv):
+    """The checks of add_study_options' options, the tools found, the output folder and
+    what draught_stage.DraughtRuns reads (runs at the decks' default preset, sizes set by
+    inputs); the accuracy/ folder, made."""
+    if options.seeds < 2 or options.jobs < 1 or options.ranks < 1:
+        raise soil_tools.SoilError("--seeds must be >= 2 (a standard error), --jobs and --ranks >= 1")
+    if options.publish and options.quick:
+        raise soil_tools.SoilError("--publish with --quick would replace the shipped study with the pipeline check's")
+    options.output_dir = soil_tools.publish_folder(options.output_dir, DEFAULT_OUTPUT,
+                                                   EXAMPLES_DIR if options.publish else None)
+    options.preset, options.reduced = "default", options.quick
+    options.argv = sys.argv[1:] if argv is None else argv
+    for tool, given in (("launcher", options.launcher), ("blade", options.blade), ("uee", options.uee)):
+        soil_tools.find_tool(tool, given)
+    folder = os.path.join(options.output_dir, "accuracy")
+    os.makedirs(folder, exist_ok=True)
+    return folder
 
 
 def parse_arguments(argv):
@@ -383,37 +403,16 @@ def parse_arguments(argv):
     add("--soil", required=True, choices=accuracy_cost.SOILS + ("both",))
     add("--budget-minutes", type=float, default=240.0, help="for each soil (default 240)")
     add("--quick", action="store_true", help="the reduced scene at two sizes (the test of the pipeline)")
-    add("--seeds", type=int, default=2, help="particle seeds per point (>= 2, default 2)")
-    add("--jobs", type=int, default=2, help="DEM runs at once (default 2)")
-    add("--ranks", type=int, default=1, help="MPI ranks per run (default 1)")
     add("--max-iterations", type=int, default=6, help="most K_n candidates per size (default 6)")
-    add("--launcher", default=None, help="liggghts-soil (default $SOIL_LAUNCHER, PATH, build/)")
-    add("--blade", default=None, help="soil-blade (default $SOIL_BLADE, PATH, build/)")
-    add("--uee", default=None, help="soil-uee (default $SOIL_UEE, PATH, build/)")
-    add("--cache-dir", default=os.path.join(os.path.dirname(EXAMPLES_DIR), "calibration", "runs"))
-    add("--output-dir", default=None, help="where accuracy/ and ACCURACY.md go (default examples/output/accuracy_report)")
-    add("--publish", action="store_true", help="write into examples/, replacing the committed section, CSV and plots")
+    add_study_options(parser)
     options = parser.parse_args(argv)
-    if options.budget_minutes <= 0 or options.seeds < 2 or options.jobs < 1 or options.ranks < 1 or \
-            options.max_iterations < 1:
-        raise soil_tools.SoilError("--budget-minutes must be > 0, --seeds >= 2 (the stopping rule's), --jobs, "
-                                   "--ranks and --max-iterations >= 1")
-    if options.publish and options.quick:
-        raise soil_tools.SoilError("--publish with --quick would replace the shipped study with the pipeline check's")
-    options.output_dir = soil_tools.publish_folder(options.output_dir, DEFAULT_OUTPUT,
-                                                   EXAMPLES_DIR if options.publish else None)
-    # What draught_stage.DraughtRuns reads: runs at the decks' default preset, sizes set by inputs.
-    options.preset, options.reduced = "default", options.quick
-    options.argv = sys.argv[1:] if argv is None else argv
-    return options
+    if options.budget_minutes <= 0 or options.max_iterations < 1:
+        raise soil_tools.SoilError("--budget-minutes must be > 0 and --max-iterations >= 1")
+    return options, study_options(options, argv)
 
 
 def main(argv=None):
-    options = parse_arguments(argv)
-    for tool, given in (("launcher", options.launcher), ("blade", options.blade), ("uee", options.uee)):
-        soil_tools.find_tool(tool, given)
-    folder = os.path.join(options.output_dir, "accuracy")
-    os.makedirs(folder, exist_ok=True)
+    options, folder = parse_arguments(argv)
     results, all_rows = {}, []
     for soil in (accuracy_cost.SOILS if options.soil == "both" else (options.soil,)):
         rows = run_soil(soil, options, time.time() + 60.0 * options.budget_minutes)
@@ -423,7 +422,8 @@ def main(argv=None):
         if reference:
             plot(soil, rows, os.path.join(folder, "%s_calibrated_error_vs_cost.png" % soil))
     write_csv(os.path.join(folder, "calibrated_presets.csv"), all_rows)
-    write_section(os.path.join(options.output_dir, "ACCURACY.md"), section_lines(results, options))
+    accuracy_cost.replace_section(os.path.join(options.output_dir, "ACCURACY.md"), SECTION,
+                                  section_lines(results, options))
     print("wrote %s and %s" % (os.path.join(options.output_dir, "ACCURACY.md"), folder))
     return 0
 

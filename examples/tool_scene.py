@@ -14,7 +14,6 @@ import tempfile
 import tomllib
 from dataclasses import dataclass, field
 
-import soil_tools
 import tool_stl
 from soil_tools import SoilError
 

@@ -6,7 +6,8 @@ every number in them is finite, every run built its own bin (so its wall time is
 whole), the clone's git status stays clean (the committed ACCURACY.md, runs CSV,
 plots and presets.in untouched), --publish with --quick is refused (one line, exit
 2), and a second call reuses every cached run and runs nothing, keeping the section
-"Calibrated presets" that accuracy_cost.py --calibrated writes into ACCURACY.md."""
+"Calibrated presets" that accuracy_cost.py --calibrated writes into ACCURACY.md and the section
+"What carries the size dependence" that size_dependence.py writes."""
 import csv
 import math
 import os
@@ -54,15 +55,17 @@ def test():
     decktest.require(not left, "each run built its own bin and removed it, none shared or left (%s)" % left)
     fresh_clone.require_clean(clone, "accuracy_cost.py --quick")
     report = os.path.join(folder, "ACCURACY.md")
-    with open(report, "a") as handle:  # as accuracy_cost.py --calibrated writes its section
-        handle.write("\n## Calibrated presets\n\nthe calibrated study's table\n")
+    with open(report, "a") as handle:  # as accuracy_cost.py --calibrated and size_dependence.py write theirs
+        handle.write("\n## Calibrated presets\n\nthe calibrated study's table\n"
+                     "\n## What carries the size dependence\n\nthe experiments' table\n")
     second = study(clone)
     decktest.require("3 runs, 0 new" in second, "the second call reused all three from the cache")
     with open(report) as handle:
         text = handle.read()
     decktest.require(text.count("## Calibrated presets\n\nthe calibrated study's table") == 1 and
+                     text.count("## What carries the size dependence\n\nthe experiments' table") == 1 and
                      "# Accuracy and cost of the tillage scene" in text,
-                     "the rewritten ACCURACY.md keeps the calibrated presets' section")
+                     "the rewritten ACCURACY.md keeps the calibrated presets' and the size dependence's sections")
     decktest.cleanup(workdir)
 
 

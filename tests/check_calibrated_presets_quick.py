@@ -77,10 +77,7 @@ def test():
                      "ACCURACY.md has the section with both sizes and the furrow's grid")
     decktest.require(" [cached]" not in first, "the first call ran every point")
     fresh_clone.require_clean(clone, "accuracy_cost.py --calibrated --quick")
-    second = study(clone)
-    points = [line for line in second.splitlines() if " -> draught " in line]
-    decktest.require(points and all(line.endswith("[cached]") for line in points),
-                     "the second call reused every run (%d points)" % len(points))
+    fresh_clone.require_all_cached(study(clone))
     decktest.cleanup(workdir)
 
 

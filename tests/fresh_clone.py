@@ -52,3 +52,10 @@ def require_refused(proc, line, what):
     """A refused call: exit status 2 and the one line `line` on screen."""
     decktest.require(proc.returncode == 2 and proc.stdout.strip().splitlines() == [line],
                      "%s: one line, exit 2 (%d: %s)" % (what, proc.returncode, proc.stdout.strip()[-500:]))
+
+
+def require_all_cached(output):
+    """A study's second call: every DEM point it printed came from the cache."""
+    points = [line for line in output.splitlines() if " -> draught " in line]
+    decktest.require(points and all(line.endswith("[cached]") for line in points),
+                     "the second call reused every run (%d points)" % len(points))
