@@ -171,6 +171,12 @@ def mean_and_error(values):
     return statistics.mean(values), error
 
 
+def bonds_per_area(packing, bonds):
+    """Bonds crossing a plane per unit area, times d^2: 3 phi Z_b / (2 pi) for isotropic
+    bonds of length d (examples/README.md, "Calibrated presets")."""
+    return 3.0 * packing * bonds / (2.0 * math.pi)
+
+
 def summarise(soil, ratio, diameter, calibration, records):
     """The size's row: calibration, cost and every quantity's mean and standard error."""
     row = {"soil": soil, "ratio": ratio, "diameter": diameter, "target": calibration["target"],
@@ -186,9 +192,7 @@ def summarise(soil, ratio, diameter, calibration, records):
         row["particles"] = calibrated[0]["particles"]
         row["structure"] = {name: mean_and_error([r.get(field) for r in calibrated]) for name, field in STRUCTURE}
         packing, bonds = (row["structure"][name][0] for name, _ in STRUCTURE)
-        # Bonds crossing a plane per unit area, times d^2: 3 phi Z_b / (2 pi) for isotropic
-        # bonds of length d (examples/README.md, "Calibrated presets").
-        row["structure"]["bonds per area x d^2"] = (3.0 * packing * bonds / (2.0 * math.pi), None) \
+        row["structure"]["bonds per area x d^2"] = (bonds_per_area(packing, bonds), None) \
             if packing is not None and bonds is not None else (None, None)
         row["quantities"] = {}
         for name, unit, case, field in QUANTITIES:
@@ -282,8 +286,8 @@ def write_csv(path, rows):
                                  "difference_se_percent": number(difference_se)})
 
 
-def number(value):
-    return "" if value is None or not math.isfinite(value) else "%.6g" % value
+def number(value, digits=6):
+    return "" if value is None or not math.isfinite(value) else "%.*g" % (digits, value)
 
 
 def plot(soil, rows, path):

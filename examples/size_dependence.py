@@ -24,6 +24,7 @@ rewrites the files. Writes accuracy/size_dependence.csv, accuracy/<soil>_size_de
 and the section of ACCURACY.md into --output-dir (default
 examples/output/accuracy_report); --publish writes them into examples/."""
 import argparse
+import collections
 import csv
 import json
 import math
@@ -40,6 +41,7 @@ import calibrated_presets  # noqa: E402  (the inputs of a size, the UEE of a cas
 import draught_stage  # noqa: E402  (calibration/draught_stage.py: the cached runs)
 import run_tillage  # noqa: E402
 import soil_tools  # noqa: E402
+from calibrated_presets import nan_zero, number  # noqa: E402
 
 SECTION = accuracy_cost.SIZE_DEPENDENCE_SECTION
 # d over the base size (the decks' 18 mm; the reduced scene's 20 mm): the size curve, the
@@ -56,6 +58,8 @@ TIMES = ("settleCheckTime", "settleMaxTime", "activeZoneRestTime", "outputInterv
 ACCELERATIONS = ("gravity", "activeZoneRestAcceleration")
 SCALE = 2.0
 NEED = ("vertical_mean_N", "particles")
+# A row of the readings table; `label` names a share in the PNG (None: not a share).
+Reading = collections.namedtuple("Reading", "candidate text value error unit label")
 CALIBRATED_LINE = re.compile(r"^variable calibratedBallNormalStiffness_default index (\S+)$")
 CSV_FIELDS = ["soil", "experiment", "case", "diameter_m", "ball_normal_stiffness_N_m", "inputs", "seeds", "draught_N", "draught_se_N", "uee_N",
               "vertical_N", "face_friction", "core_solid_fraction", "bonds_per_particle", "bonds_per_area_d2",
@@ -84,42 +88,50 @@ def inputs_of(soil, options, variables):
 def plan(soil, options, stiffness):
     """[(experiment, case, ratio, variables, K_n)] in run order: the size curve, then the
     candidates, the gap rule last (it needs the gap runs' bonds)."""
-    sizes = PLANS[options.quick]
+    sizes, d0 = PLANS[options.quick], accuracy_cost.base_diameter(options.quick)
     base = {r: calibrated_presets.size_variables(soil, r, options.quick) for r in sizes["sizes"] + sizes["deep"]}
-    points = [("size", "d = %.4g mm" % (1e3 * r * accuracy_cost.base_diameter(options.quick)), r, base[r],
-               stiffness * r) for r in sizes["sizes"]]
+    points = [("size", "d = %.4g mm" % (1e3 * r * d0), r, base[r], stiffness * r) for r in sizes["sizes"]]
     deck = inputs_of(soil, options, base[1.0])
     finest = sizes["finest"]
     for gap in (deck["bondGap"] - GAP_STEP, deck["bondGap"] + GAP_STEP):
         points.append(("bond network", "bondGap %.3g" % gap, 1.0, dict(base[1.0], bondGap="%.3g" % gap), stiffness))
     # The blade spring in series with the ball's, K_n K_b / (K_n + K_b): the finest size's
     # contact, K_n* r_f / 2, at the decks' size needs K_b = K_n* r_f / (2 - r_f).
-    points.append(("blade contact", "blade contact spring of d = %.4g mm" % (
-        1e3 * finest * accuracy_cost.base_diameter(options.quick)), 1.0,
-        dict(base[1.0], bladeNormalStiffness="%.6g" % (stiffness * finest / (2.0 - finest))), stiffness))
+    points.append(("blade contact", "blade contact spring of d = %.4g mm" % (1e3 * finest * d0), 1.0,
+                   dict(base[1.0], bladeNormalStiffness="%.6g" % (stiffness * finest / (2.0 - finest))), stiffness))
     points.append(("blade contact", "blade plate %.3g diameters thick, as at the finest size" % (
-        deck["bladeThickness"] / (finest * accuracy_cost.base_diameter(options.quick))), 1.0,
+        deck["bladeThickness"] / (finest * d0)), 1.0,
         dict(base[1.0], bladeThickness="%.6g" % (deck["bladeThickness"] / finest)), stiffness))
     for deep in sizes["deep"]:
         scaled = inputs_of(soil, options, base[deep])
         doubled = dict(base[deep])
         for names, factor in ((LENGTHS, SCALE), (TIMES, SCALE), (ACCELERATIONS, 1.0 / SCALE)):
             doubled.update({name: "%.6g" % (scaled[name] * factor) for name in names})
-        points.append(("cut in particles", "cut x %g, d = %.4g mm" % (
-            SCALE, 1e3 * deep * accuracy_cost.base_diameter(options.quick)), deep, doubled, stiffness * deep))
+        points.append(("cut in particles", "cut x %g, d = %.4g mm" % (SCALE, 1e3 * deep * d0), deep, doubled,
+                       stiffness * deep))
     return points, deck
 
 
-def gap_rule(soil, options, stiffness, deck, measured):
+def size_rows(rows):
+    """{d / d_0: row} of the size curve."""
+    return {r["ratio"]: r for r in rows if r["experiment"] == "size"}
+
+
+def gap_runs(rows):
+    """The two gap runs at the decks' size, the narrower gap first."""
+    low, high = sorted((r for r in rows if r["experiment"] == "bond network" and r["ratio"] == 1.0),
+                       key=lambda r: float(r["variables"]["bondGap"]))
+    return low, high
+
+
+def gap_rule(soil, options, stiffness, deck, rows):
     """The finest size's point whose gap gives it the decks' size's bonds per particle,
     from the gap runs' slope dZ_b/dG (G in diameters, so the same at every size)."""
     finest = PLANS[options.quick]["finest"]
-    low, high = (measured[("bond network", "bondGap %.3g" % g)] for g in
-                 (deck["bondGap"] - GAP_STEP, deck["bondGap"] + GAP_STEP))
+    low, high = gap_runs(rows)
     slope = (high["bonds_per_particle"] - low["bonds_per_particle"]) / (2 * GAP_STEP)
-    size = [m for key, m in measured.items() if key[0] == "size"]
-    deck_size = next(m for m in size if m["ratio"] == 1.0)
-    finest_size = next(m for m in size if m["ratio"] == finest)
+    size = size_rows(rows)
+    deck_size, finest_size = size[1.0], size[finest]
     if not slope > 0:
         raise soil_tools.SoilError("%s soil: the bonding gap did not add bonds (%.4g to %.4g per particle)"
                                    % (soil, low["bonds_per_particle"], high["bonds_per_particle"]))
@@ -153,7 +165,7 @@ def measure(soil, options, point):
     vertical = statistics.mean(r["vertical_mean_N"] for r in records)
     packing, bonds = (statistics.mean(s[k] for s in structure) for k in (0, 1))
     rake = inputs_of(soil, options, variables)["bladeRakeAngle"]
-    study = calibrated_presets.SizeStudy(soil, ratio, options)
+    study = calibrated_presets.SizeStudy(soil, ratio, options)  # its diameter and UEE
     if experiment == "cut in particles":
         # soil-uee has g = 9.81 m/s^2 built in; the UEE of lengths x 2 at g / 2 is, term by
         # term (gamma g D^2 w, c D w, gamma v^2 D w), SCALE^2 times that of the undoubled cut.
@@ -161,11 +173,11 @@ def measure(soil, options, point):
     else:
         uee = study.uee(variables)
     return {"soil": soil, "experiment": experiment, "case": case, "ratio": ratio, "variables": variables,
-            "diameter": float(variables.get("particleDiameter", accuracy_cost.base_diameter(options.quick))),
+            "diameter": study.diameter,
             "stiffness": stiffness, "seeds": len(records), "draught": draught, "se": se, "vertical": vertical,
             "uee": uee,
             "face_friction": face_friction(draught, vertical, rake), "core_packing": packing,
-            "bonds_per_particle": bonds, "bonds_per_area": 3.0 * packing * bonds / (2.0 * math.pi),
+            "bonds_per_particle": bonds, "bonds_per_area": calibrated_presets.bonds_per_area(packing, bonds),
             "wall_s": statistics.mean(r["wall_time_s"] for r in records)}
 
 
@@ -194,27 +206,26 @@ def readings(rows, quick):
     """Each candidate's share of the size change from the decks' size to the finest (or,
     for the doubled cut, from its size to half of it), with its standard error."""
     sizes = PLANS[quick]
-    size = {r["ratio"]: r for r in rows if r["experiment"] == "size"}
+    size = size_rows(rows)
     deck, finest = size[1.0], size[sizes["finest"]]
     change, change_se = finest["draught"] - deck["draught"], math.hypot(finest["se"], deck["se"])
-    out = [("size change", "d from %.4g to %.4g mm" % (1e3 * deck["diameter"], 1e3 * finest["diameter"]),
-            100 * change / deck["draught"], 100 * change_se / deck["draught"], "% of the decks' size's draught", None)]
-    gaps = sorted((r for r in rows if r["experiment"] == "bond network" and r["ratio"] == 1.0),
-                  key=lambda r: r["bonds_per_particle"])
-    low, high = gaps[0], gaps[-1]
+    out = [Reading("size change", "d from %.4g to %.4g mm" % (1e3 * deck["diameter"], 1e3 * finest["diameter"]),
+                   100 * change / deck["draught"], 100 * change_se / deck["draught"], "% of the decks' size's draught",
+                   None)]
+    low, high = gap_runs(rows)
     slope = math.log(high["draught"] / low["draught"]) / math.log(high["bonds_per_area"] / low["bonds_per_area"])
     slope_se = math.hypot(high["se"] / high["draught"], low["se"] / low["draught"]) / \
         math.log(high["bonds_per_area"] / low["bonds_per_area"])
     drift = math.log(finest["bonds_per_area"] / deck["bonds_per_area"])
     share, share_se = ratio_error(slope * drift, slope_se * abs(drift), math.log(finest["draught"] / deck["draught"]),
                                   change_se / finest["draught"])
-    out.append(("bond network", "d ln F / d ln (bonds per area) = %.3f ± %.3f over the gap runs; the bonds per area "
+    out.append(Reading("bond network", "d ln F / d ln (bonds per area) = %.3f ± %.3f over the gap runs; the bonds per area "
                 "x d^2 drift by %+.1f %% from the decks' size to the finest" % (slope, slope_se, 100 * drift),
                 share, share_se, "share of the size change it predicts", "bond network: gap slope x drift (predicts)"))
     rule = next(r for r in rows if r["experiment"] == "bond network" and r["ratio"] == sizes["finest"])
     share, share_se = ratio_error(finest["draught"] - rule["draught"], math.hypot(finest["se"], rule["se"]),
                                   change, change_se)
-    out.append(("bond network", "the gap rule at the finest size: %.4g bonds per particle (the decks' size %.4g), "
+    out.append(Reading("bond network", "the gap rule at the finest size: %.4g bonds per particle (the decks' size %.4g), "
                 "draught %.1f ± %.1f N" % (rule["bonds_per_particle"], deck["bonds_per_particle"], rule["draught"],
                                            rule["se"]),
                 share, share_se, "share of the size change it removes",
@@ -224,7 +235,7 @@ def readings(rows, quick):
                                       change_se)
         # The thicker plate is also a blunter blade in metres: what it adds bounds the share.
         plate = "bladeThickness" in r["variables"]
-        out.append(("blade contact", "%s: draught %.1f ± %.1f N" % (r["case"], r["draught"], r["se"]), share,
+        out.append(Reading("blade contact", "%s: draught %.1f ± %.1f N" % (r["case"], r["draught"], r["se"]), share,
                     share_se, "share of the size change it reproduces" + (
                         ", at most (the plate is thicker in metres too)" if plate else ""),
                     "blade plate in diameters (at most)" if plate else "blade contact spring (reproduces)"))
@@ -241,7 +252,7 @@ def doubled_cut_readings(deep, half, own):
     per_area = deep["draught"] / SCALE ** 2, deep["se"] / SCALE ** 2
     if half is None:
         return out
-    out.append(("cut in particles", "the doubled cut at d = %.4g mm / %g against the cut at d = %.4g mm: "
+    out.append(Reading("cut in particles", "the doubled cut at d = %.4g mm / %g against the cut at d = %.4g mm: "
                 "%.1f ± %.1f N and %.1f ± %.1f N" % (1e3 * deep["diameter"], SCALE ** 2, 1e3 * half["diameter"],
                                                       per_area[0], per_area[1], half["draught"], half["se"]),
                 100 * (per_area[0] - half["draught"]) / half["draught"],
@@ -249,7 +260,7 @@ def doubled_cut_readings(deep, half, own):
     if own is not None:
         share, share_se = ratio_error(per_area[0] - own["draught"], math.hypot(per_area[1], own["se"]),
                                       half["draught"] - own["draught"], math.hypot(half["se"], own["se"]))
-        out.append(("cut in particles", "the same %.4g mm particles, the cut doubled: the size change from %.4g to "
+        out.append(Reading("cut in particles", "the same %.4g mm particles, the cut doubled: the size change from %.4g to "
                     "%.4g mm" % (1e3 * deep["diameter"], 1e3 * own["diameter"], 1e3 * half["diameter"]),
                     share, share_se, "share of the size change it reproduces",
                     "cut in particles: %.4g mm cut doubled (reproduces)" % (1e3 * deep["diameter"])))
@@ -262,14 +273,10 @@ def run_soil(soil, options):
     measured = {}
     for point in points:
         measured[point[:2]] = measure(soil, options, point)
-    rule = gap_rule(soil, options, stiffness, deck, measured)
+    rule = gap_rule(soil, options, stiffness, deck, list(measured.values()))
     measured[rule[:2]] = measure(soil, options, rule)
     rows = list(measured.values())
     return {"stiffness": stiffness, "rows": rows, "readings": readings(rows, options.quick)}
-
-
-def number(value, digits=6):
-    return "" if value is None or not math.isfinite(value) else "%.*g" % (digits, value)
 
 
 def write_csv(path, results):
@@ -293,10 +300,10 @@ def plot(soil, study, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    shares = [r for r in study["readings"] if r[5]]
+    shares = [r for r in study["readings"] if r.label]
     figure, axes = plt.subplots(figsize=(9.0, 0.55 * len(shares) + 1.8))
-    labels = [r[5] for r in shares]
-    axes.errorbar([r[2] for r in shares], range(len(shares)), xerr=[2 * (r[3] or 0) for r in shares], fmt="o",
+    labels = [r.label for r in shares]
+    axes.errorbar([r.value for r in shares], range(len(shares)), xerr=[2 * (r.error or 0) for r in shares], fmt="o",
                   color="tab:blue", capsize=3)
     axes.axvline(0, color="grey", linewidth=1)
     axes.axvline(1, color="grey", linestyle=":", linewidth=1)
@@ -331,15 +338,11 @@ def section_lines(results, options):
                 number(r["uee"], 4) or "–", r["vertical"], number(r["face_friction"], 3) or "–", r["core_packing"],
                 r["bonds_per_particle"], r["bonds_per_area"], r["wall_s"]))
         lines += ["", "| candidate | reading | value | ± | of |", "|---|---|---|---|---|"]
-        for candidate, text, value, error, unit, _ in study["readings"]:
-            lines.append("| %s | %s | %s | %s | %s |" % (candidate, text, number(value, 3) or "–",
-                                                       number(error, 2) or "–", unit))
+        for r in study["readings"]:
+            lines.append("| %s | %s | %s | %s | %s |" % (r.candidate, r.text, number(r.value, 3) or "–",
+                                                       number(r.error, 2) or "–", r.unit))
         lines += ["", "![shares](accuracy/%s_size_dependence.png)" % soil, ""]
     return lines
-
-
-def nan_zero(value):
-    return 0.0 if value is None or not math.isfinite(value) else value
 
 
 def main(argv=None):
