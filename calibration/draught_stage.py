@@ -61,11 +61,17 @@ def cache_key(soil, stiffness, settings, seed=DECK_SEED):
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-class DraughtRuns:
-    """DEM draught as a function of K_n and the particle seed for one soil, cached on disk."""
+class NotCached(Exception):
+    """A run that DraughtRuns(cached_only=True) would have had to start."""
 
-    def __init__(self, soil, options, variables):
+
+class DraughtRuns:
+    """DEM draught as a function of K_n and the particle seed for one soil, cached on disk.
+    With cached_only, a point not in the cache raises NotCached instead of running."""
+
+    def __init__(self, soil, options, variables, cached_only=False):
         self.soil = soil
+        self.cached_only = cached_only
         self.options = options
         self.variables = dict(variables)
         if options.preset != "default":
@@ -100,6 +106,8 @@ class DraughtRuns:
                 cached = json.load(handle)
             if all(name in cached for name in need):
                 return dict(cached, cached=True)
+        if self.cached_only:
+            raise NotCached("K_n = %g N/m, seed %d" % point)
         variables = dict(self.variables, ballNormalStiffness=stiffness_text(stiffness), particleSeed=str(seed))
         started = time.time()
         try:

@@ -112,8 +112,8 @@ def start_stiffness(soil, ratio, known, options):
 class SizeStudy:
     """One soil at one particle size: its K_n calibration and its validation runs."""
 
-    def __init__(self, soil, ratio, options):
-        self.soil, self.ratio, self.options = soil, ratio, options
+    def __init__(self, soil, ratio, options, cached_only=False):
+        self.soil, self.ratio, self.options, self.cached_only = soil, ratio, options, cached_only
         self.variables = size_variables(soil, ratio, options.quick)
         self.diameter = ratio * accuracy_cost.base_diameter(options.quick)
 
@@ -123,7 +123,7 @@ class SizeStudy:
         return value if isinstance(value, float) else None
 
     def calibrate(self, known):
-        runs = draught_stage.DraughtRuns(self.soil, self.options, self.variables)
+        runs = draught_stage.DraughtRuns(self.soil, self.options, self.variables, self.cached_only)
         target = self.uee(self.variables)
         if target is None:
             raise soil_tools.SoilError("%s soil: no UEE draught for the calibrated cut" % self.soil)
@@ -150,7 +150,8 @@ class SizeStudy:
         cases = {None: (calibration["runs"], calibration["target"])}
         for label, name, value in CASES:
             variables = dict(self.variables, **{name: value})
-            cases[label] = (draught_stage.DraughtRuns(self.soil, self.options, variables), self.uee(variables))
+            cases[label] = (draught_stage.DraughtRuns(self.soil, self.options, variables, self.cached_only),
+                            self.uee(variables))
         records = {}
         for label, (runs, uee) in cases.items():
             print("%s soil, d = %.4g m: validation, %s" % (self.soil, self.diameter, label or "the calibrated cut"),
@@ -243,18 +244,22 @@ def run_soil(soil, options, deadline):
     """Every size of a soil while the budget lasts, coarsest first; the rows."""
     rows, last, known = [], None, None
     for ratio in (QUICK_RATIOS if options.quick else SIZE_RATIOS):
-        size = SizeStudy(soil, ratio, options)
+        expected = None
         if last:
             # A run costs about d^-4 (d^-3 particles, d^-1 steps): the size's calibration and
-            # validation from the last size's.
+            # validation from the last size's. Beyond the budget the size is still read from
+            # the cache if every run it needs is there.
             expected = (last["calibration_wall_s"] + 4 * last["wall_s"]) * (last["ratio"] / ratio) ** 4
-            if time.time() + expected / options.jobs > deadline:
-                print("%s soil, d = %.4g m: skipped, expected %.0f s of runs beyond the budget"
-                      % (soil, size.diameter, expected), flush=True)
-                rows.append({"soil": soil, "ratio": ratio, "diameter": size.diameter, "skipped": expected})
-                continue
-        calibration = size.calibrate(known)
-        records = size.validate(calibration) if "search" in calibration else None
+        beyond = expected is not None and time.time() + expected / options.jobs > deadline
+        size = SizeStudy(soil, ratio, options, cached_only=beyond)
+        try:
+            calibration = size.calibrate(known)
+            records = size.validate(calibration) if "search" in calibration else None
+        except draught_stage.NotCached:
+            print("%s soil, d = %.4g m: skipped, expected %.0f s of runs beyond the budget"
+                  % (soil, size.diameter, expected), flush=True)
+            rows.append({"soil": soil, "ratio": ratio, "diameter": size.diameter, "skipped": expected})
+            continue
         rows.append(summarise(soil, ratio, size.diameter, calibration, records))
         if records:
             last = rows[-1]

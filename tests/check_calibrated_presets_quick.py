@@ -8,7 +8,8 @@ each beside its UEE; the furrow width, measured again on one grid, ACCURACY.md n
 20 mm cells; the bins' solid fraction and bonds per particle), the coarser size's differences are those of its values from the
 finer one's, the section "Calibrated presets" of ACCURACY.md and the PNG are written
 into examples/output/accuracy_report, the clone's git status stays clean, --publish
-with --quick is refused (one line, exit 2), and a second call runs nothing."""
+with --quick is refused (one line, exit 2), a second call runs nothing, and a call whose
+budget the finer size's predicted runs exceed still reads that size from the cache."""
 import csv
 import math
 import os
@@ -78,6 +79,13 @@ def test():
     decktest.require(" [cached]" not in first, "the first call ran every point")
     fresh_clone.require_clean(clone, "accuracy_cost.py --calibrated --quick")
     fresh_clone.require_all_cached(study(clone))
+    tight = fresh_clone.run_study(clone, "accuracy_cost.py", ["--calibrated", "--soil", "coarse", "--quick",
+                                                              "--budget-minutes", "0.01"], "a 0.6 s budget").stdout
+    fresh_clone.require_all_cached(tight)
+    decktest.require("skipped" not in tight, "beyond the budget, the cached 16 mm size is read, not skipped")
+    with open(table) as handle:
+        decktest.require({r["diameter_m"] for r in csv.DictReader(handle)} == {"0.02", "0.016"},
+                         "both sizes in the table of the call beyond the budget")
     decktest.cleanup(workdir)
 
 
