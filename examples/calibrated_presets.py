@@ -353,11 +353,33 @@ def section_lines(soil_rows, options):
         lines.append("")
         for name, target, row in chosen:
             lines.append("- %s (within %.0f %% of the finest): %s" % (
-                name, 100 * target, "d = %.1f mm, %.1f %%, %.0f s a run" % (
-                    1e3 * row["diameter"], row["validation_error"], row["wall_s"]) if row else
-                "no size of the study but the reference meets it"))
+                name, 100 * target, preset_text(row, rows) if row else missed_text(rows, target)))
         lines.append("")
     return lines
+
+
+def preset_text(row, rows):
+    """The chosen size, its validation error and cost; beside it the decks' size's cost."""
+    text = "d = %.1f mm, %.1f %%, %.0f s a run" % (1e3 * row["diameter"], row["validation_error"], row["wall_s"])
+    decks = [r for r in rows if r["ratio"] == 1.0 and "wall_s" in r]
+    if decks and row is not decks[0]:
+        text += " (the decks' %.1f mm: %.0f s a run)" % (1e3 * decks[0]["diameter"], decks[0]["wall_s"])
+    return text
+
+
+def missed_text(rows, target):
+    """No size meets the target: the nearest size and the quantities by which it misses."""
+    text = "no size of the study but the reference meets it"
+    judged = [r for r in rows if r.get("validation_error") is not None]
+    if not judged:
+        return text
+    nearest = min(judged, key=lambda r: r["validation_error"])
+    misses = ["the %s (%+.1f ± %.1f %%)" % (name, q["difference"], q["difference_se"])
+              for name, q in nearest["quantities"].items()
+              if q["difference"] is not None and abs(q["difference"]) > 100.0 * target]
+    listed = ", ".join(misses[:-1]) + " and " + misses[-1] if len(misses) > 1 else misses[0]
+    return text + "; the nearest, d = %.1f mm (%.1f %%), misses it by %s" % (
+        1e3 * nearest["diameter"], nearest["validation_error"], listed)
 
 
 def quantity_cell(q, is_reference):

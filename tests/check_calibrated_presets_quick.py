@@ -9,7 +9,9 @@ each beside its UEE; the furrow width, measured again on one grid, ACCURACY.md n
 finer one's, the section "Calibrated presets" of ACCURACY.md and the PNG are written
 into examples/output/accuracy_report, the clone's git status stays clean, --publish
 with --quick is refused (one line, exit 2), a second call runs nothing, and a call whose
-budget the finer size's predicted runs exceed still reads that size from the cache."""
+budget the finer size's predicted runs exceed still reads that size from the cache. Each
+preset's line names the chosen size, or the nearest and exactly the quantities beyond the
+target."""
 import csv
 import math
 import os
@@ -76,6 +78,19 @@ def test():
     decktest.require("## Calibrated presets" in report and "| 20.0 |" in report and "| 16.0 |" in report and
                      "reference" in report and "y cells of 20 mm" in report,
                      "ACCURACY.md has the section with both sizes and the furrow's grid")
+    for name, target in (("quick", 15), ("default", 5), ("converged", 2)):
+        found = [line for line in report.splitlines() if line.startswith("- %s (within %d %% of the finest): "
+                                                                          % (name, target))]
+        decktest.require(len(found) == 1, "ACCURACY.md names the %s preset" % name)
+        beyond = {r["quantity"] for r in rows if r["diameter_m"] == "0.02" and r["difference_percent"] and
+                  abs(float(r["difference_percent"])) > target}
+        if beyond:
+            decktest.require("the nearest, d = 20.0 mm" in found[0] and all(
+                ("the %s (" % q in found[0]) == (q in beyond) for q in {r["quantity"] for r in rows}),
+                "%s: 20 mm misses it by exactly %s: %s" % (name, sorted(beyond), found[0]))
+        else:
+            decktest.require("d = 20.0 mm, " in found[0] and "the decks'" not in found[0],
+                             "%s: the decks' 20 mm chosen, no cost beside it: %s" % (name, found[0]))
     decktest.require(" [cached]" not in first, "the first call ran every point")
     fresh_clone.require_clean(clone, "accuracy_cost.py --calibrated --quick")
     fresh_clone.require_all_cached(study(clone))
