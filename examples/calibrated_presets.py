@@ -42,8 +42,8 @@ QUICK_RATIOS = (1.0, 0.8)  # of the reduced scene's 20 mm
 # The validation cases besides the calibrated cut: (label, deck input, value).
 CASES = (("rake 30 deg", "bladeRakeAngle", "30"), ("rake 90 deg", "bladeRakeAngle", "90"),
          ("depth 0.075 m", "bladeDepth", "0.075"))
-# The furrow width measured again on one grid for every size (furrow_width_on_grid): a
-# field of the records in memory, not of the cached records.
+# The furrow measured again on one grid for every size (furrow_on_grid): fields of the
+# records in memory, not of the cached records.
 GRID_FURROW = "furrow_width_grid_m"
 # (quantity, unit, case or None for the calibrated cut, record field)
 QUANTITIES = (("vertical force", "N", None, "vertical_mean_N"),
@@ -55,6 +55,12 @@ QUANTITIES = (("vertical force", "N", None, "vertical_mean_N"),
 STRUCTURE = (("core solid fraction", "core_packing"), ("bonds per particle", "bonds_per_particle"))
 SECTION = accuracy_cost.CALIBRATED_SECTION
 STRUCTURE_COLUMNS = [name for name, _ in STRUCTURE] + ["bonds per area x d^2"]
+# The rest of the calibrated cut's furrow on the same grid (not part of the validation error):
+# what the furrow width's trend is made of. (quantity, unit, soil_response field or a pair
+# of fields averaged: the ridges on either side)
+SURFACE = (("furrow depth", "m", ("furrow_depth_m",)), ("furrow area", "m^2", ("furrow_area_m2",)),
+           ("ridge height", "m", ("ridge_left_m", "ridge_right_m")),
+           ("disturbed area", "m^2", ("disturbed_area_m2",)))
 DEFAULT_OUTPUT = accuracy_cost.DEFAULT_OUTPUT
 CSV_FIELDS = ["soil", "diameter_m", "size_ratio", "quantity", "unit", "mean", "standard_error", "seeds",
               "uee", "difference_percent", "difference_se_percent"]
@@ -66,10 +72,11 @@ def furrow_cell(quick):
     return max(QUICK_RATIOS if quick else SIZE_RATIOS) * accuracy_cost.base_diameter(quick)
 
 
-def furrow_width_on_grid(runs, point, cell):
-    """The furrow width (m) of a cached cut measured again from its snapshots on y cells
-    of `cell` m, the furrow threshold SURFACE_DIAMETERS x cell (soil_response.FURROW_CELL_M);
-    the cut's own figure is on cells of its own d. None where the cut left no furrow."""
+def furrow_on_grid(runs, point, cell):
+    """The furrow of a cached cut measured again from its snapshots on y cells of `cell` m,
+    the furrow threshold SURFACE_DIAMETERS x cell (soil_response.FURROW_CELL_M): the
+    record fields GRID_FURROW (m; None where the cut left no furrow) and each SURFACE
+    quantity's. The cut's own figures are on cells of its own d."""
     run_dir = runs.run_dir(point)
     with open(os.path.join(run_dir, "result.json")) as handle:
         result = json.load(handle)
@@ -84,7 +91,12 @@ def furrow_width_on_grid(runs, point, cell):
             run_tillage.soil_response(result, classes, given, {"narrow": "not used", "wide": "not used"}, work)
     finally:
         soil_response.FURROW_CELL_M = None
-    return result["soil_response"].get("furrow_width_m")
+    measured = result["soil_response"]
+    fields = {GRID_FURROW: measured.get("furrow_width_m")}
+    for name, _, keys in SURFACE:
+        values = [measured.get(key) for key in keys]
+        fields[name] = None if None in values else statistics.mean(values)
+    return fields
 
 
 def size_variables(soil, ratio, quick):
@@ -160,7 +172,7 @@ class SizeStudy:
             records[label] = ([runs.results[p] for p in points], uee)
         cell = furrow_cell(self.options.quick)
         for point, record in zip(points, records[None][0]):
-            record[GRID_FURROW] = furrow_width_on_grid(calibration["runs"], point, cell)
+            record.update(furrow_on_grid(calibration["runs"], point, cell))
         return records
 
 
@@ -195,6 +207,7 @@ def summarise(soil, ratio, diameter, calibration, records):
         packing, bonds = (row["structure"][name][0] for name, _ in STRUCTURE)
         row["structure"]["bonds per area x d^2"] = (bonds_per_area(packing, bonds), None) \
             if packing is not None and bonds is not None else (None, None)
+        row["surface"] = {name: mean_and_error([r.get(name) for r in calibrated]) for name, _, _ in SURFACE}
         row["quantities"] = {}
         for name, unit, case, field in QUANTITIES:
             values = [r.get(field) for r in records[case][0]]
@@ -279,6 +292,7 @@ def write_csv(path, rows):
                      ("wall time of a run", "s", row["wall_s"], None, None, None),
                      ("calibration wall time", "s", row["calibration_wall_s"], None, None, None)]
             lines += [(name, "-", mean, error, None, None) for name, (mean, error) in row["structure"].items()]
+            lines += [(name, unit, *row["surface"][name], None, None) for name, unit, _ in SURFACE]
             lines = [line + (None, None) for line in lines]
             lines += [(n, q["unit"], q["mean"], q["se"], q["seeds"], q["uee"], q.get("difference"),
                        q.get("difference_se")) for n, q in row["quantities"].items()]
@@ -325,7 +339,10 @@ def section_lines(soil_rows, options):
                                                    options.ranks),
              "The furrow width is measured again from each calibrated cut's snapshots on one grid for every "
              "size: y cells of %.0f mm (the study's largest d) and the furrow threshold %.2g × that "
-             "(`soil_response.py`, `FURROW_CELL_M`); each cut's own `furrow.csv` uses cells of its own d."
+             "(`soil_response.py`, `FURROW_CELL_M`); each cut's own `furrow.csv` uses cells of its own d. "
+             "The third table's furrow depth, furrow area and ridge height (the mean of the highest rise on "
+             "either side) are the same grid's, the disturbed area the cross-section of the soil moved; "
+             "neither it nor the bins' table counts in the validation error."
              % (1e3 * furrow_cell(options.quick), soil_response.SURFACE_DIAMETERS), ""]
     for soil, (rows, reference, chosen) in soil_rows.items():
         lines += ["### %s soil" % soil.capitalize(), ""]
@@ -350,6 +367,12 @@ def section_lines(soil_rows, options):
             lines.append("| %.1f | %d | %s |" % (1e3 * row["diameter"], row["particles"], " | ".join(
                 "not measured" if row["structure"][n][0] is None else "%.4g" % row["structure"][n][0]
                 for n in STRUCTURE_COLUMNS)))
+        lines += ["", "| d (mm) | furrow width (m) | %s |" % " | ".join(
+            "%s (%s)" % (name, unit.replace("^2", "²")) for name, unit, _ in SURFACE), "|" + "---|" * (len(SURFACE) + 2)]
+        for row in (r for r in rows if "surface" in r):
+            lines.append("| %.1f | %s |" % (1e3 * row["diameter"], " | ".join(
+                quantity_cell(q, True) for q in [row["quantities"]["furrow width"]] + [
+                    {"mean": m, "se": e, "uee": None} for m, e in (row["surface"][n] for n, _, _ in SURFACE)])))
         lines.append("")
         for name, target, row in chosen:
             lines.append("- %s (within %.0f %% of the finest): %s" % (

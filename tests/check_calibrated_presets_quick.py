@@ -5,7 +5,8 @@ default folders. Each size's K_n is calibrated (the UEE target within the standa
 error of the calibrated draught, K_n* at the default size = K_n* x 20 mm / d), the validation set
 ran at K_n* (vertical force and draughts at rake 30 and 90 deg and depth 0.075 m,
 each beside its UEE; the furrow width, measured again on one grid, ACCURACY.md naming the
-20 mm cells; the bins' solid fraction and bonds per particle), the coarser size's differences are those of its values from the
+20 mm cells, and beside it the same grid's furrow depth, area and ridge height and the
+disturbed area; the bins' solid fraction and bonds per particle), the coarser size's differences are those of its values from the
 finer one's, the section "Calibrated presets" of ACCURACY.md and the PNG are written
 into examples/output/accuracy_report, the clone's git status stays clean, --publish
 with --quick is refused (one line, exit 2), a second call runs nothing, and a call whose
@@ -68,6 +69,10 @@ def test():
     for d in ("0.02", "0.016"):
         width = value(rows, d, "furrow width")
         decktest.require(width is not None and width > 0, "d = %s m: furrow width %s m measured" % (d, width))
+        surface = {q: value(rows, d, q) for q in ("furrow depth", "furrow area", "ridge height", "disturbed area")}
+        decktest.require(all(v is not None and v >= 0 for v in surface.values()) and surface["furrow area"] > 0 and
+                         value(rows, d, "furrow area", "difference_percent") is None,
+                         "d = %s m: the furrow on the grid, outside the validation error: %s" % (d, surface))
     for quantity in ("vertical force", "draught, rake 90 deg"):
         coarse, fine = value(rows, "0.02", quantity), value(rows, "0.016", quantity)
         decktest.require(value(rows, "0.016", quantity, "difference_percent") is None and math.isclose(
@@ -76,7 +81,8 @@ def test():
     with open(os.path.join(folder, "ACCURACY.md")) as handle:
         report = handle.read()
     decktest.require("## Calibrated presets" in report and "| 20.0 |" in report and "| 16.0 |" in report and
-                     "reference" in report and "y cells of 20 mm" in report,
+                     "reference" in report and "y cells of 20 mm" in report and
+                     "| d (mm) | furrow width (m) | furrow depth (m) |" in report,
                      "ACCURACY.md has the section with both sizes and the furrow's grid")
     for name, target in (("quick", 15), ("default", 5), ("converged", 2)):
         found = [line for line in report.splitlines() if line.startswith("- %s (within %d %% of the finest): "
