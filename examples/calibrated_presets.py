@@ -313,15 +313,20 @@ def plot(soil, rows, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    shown = [r for r in rows if r.get("validation_error") is not None]
+    # Cost and error both span decades: log axes, the sizes in order of cost.
+    shown = sorted((r for r in rows if r.get("validation_error") is not None), key=lambda r: r["wall_s"])
+    errors = [max(r["validation_error"], 0.1) for r in shown]  # % (0 has no place on a log axis)
     figure, axes = plt.subplots(figsize=(6.4, 4.4))
-    axes.plot([r["wall_s"] for r in shown], [r["validation_error"] for r in shown], "o-", color="tab:blue")
-    for r in shown:
-        axes.annotate("%.1f mm" % (1e3 * r["diameter"]), (r["wall_s"], r["validation_error"]),
-                      textcoords="offset points", xytext=(5, 5))
+    axes.loglog([r["wall_s"] for r in shown], errors, "o-", color="tab:blue")
+    for r, error in zip(shown, errors):
+        axes.annotate("%.1f mm" % (1e3 * r["diameter"]), (r["wall_s"], error), textcoords="offset points",
+                      xytext=(5, 5))
+    targets = [100 * target for _, target in accuracy_cost.PRESET_TARGETS]
+    axes.set_ylim(0.5 * min(targets + errors), 2.0 * max(targets + errors))
     for name, target in accuracy_cost.PRESET_TARGETS:
         axes.axhline(100 * target, color="grey", linestyle=":", linewidth=1)
-        axes.text(axes.get_xlim()[0], 100 * target, " %s %.0f %%" % (name, 100 * target), va="bottom", color="grey")
+        axes.annotate("%s %.0f %%" % (name, 100 * target), (0.0, 100 * target), xycoords=("axes fraction", "data"),
+                      xytext=(4, 2), textcoords="offset points", ha="left", va="bottom", color="grey")
     axes.set_xlabel("wall time of one calibrated cut (s)")
     axes.set_ylabel("validation error against the finest size (%)")
     axes.set_title("%s soil: calibrated sizes, largest validation difference" % soil)
@@ -341,8 +346,8 @@ def section_lines(soil_rows, options):
              "size: y cells of %.0f mm (the study's largest d) and the furrow threshold %.2g × that "
              "(`soil_response.py`, `FURROW_CELL_M`); each cut's own `furrow.csv` uses cells of its own d. "
              "The third table's furrow depth, furrow area and ridge height (the mean of the highest rise on "
-             "either side) are the same grid's, the disturbed area the cross-section of the soil moved; "
-             "neither it nor the bins' table counts in the validation error."
+             "either side) are the same grid's, the disturbed area the cross-section of the soil moved. "
+             "Neither that table nor the bins' counts in the validation error."
              % (1e3 * furrow_cell(options.quick), soil_response.SURFACE_DIAMETERS), ""]
     for soil, (rows, reference, chosen) in soil_rows.items():
         lines += ["### %s soil" % soil.capitalize(), ""]
