@@ -35,9 +35,9 @@ import run_tillage  # noqa: E402
 import soil_response  # noqa: E402
 import soil_tools  # noqa: E402
 
-# d over the decks' 18 mm: 18, 27, 12 and 10.3 mm. The decks' size first (its calibration is
+# d over the decks' 18 mm: 18, 27, 12, 10.3 and 9 mm. The decks' size first (its calibration is
 # the committed one; the others start from its K_n*), the dearest last; the finest is the reference.
-SIZE_RATIOS = (1.0, 1.5, 2.0 / 3.0, 4.0 / 7.0)
+SIZE_RATIOS = (1.0, 1.5, 2.0 / 3.0, 4.0 / 7.0, 0.5)
 QUICK_RATIOS = (1.0, 0.8)  # of the reduced scene's 20 mm
 # The validation cases besides the calibrated cut: (label, deck input, value).
 CASES = (("rake 30 deg", "bladeRakeAngle", "30"), ("rake 90 deg", "bladeRakeAngle", "90"),
