@@ -265,13 +265,17 @@ def run_soil(soil, options, deadline):
             expected = (last["calibration_wall_s"] + 4 * last["wall_s"]) * (last["ratio"] / ratio) ** 4
         beyond = expected is not None and time.time() + expected / options.jobs > deadline
         size = SizeStudy(soil, ratio, options, cached_only=beyond)
+        calibration = None
         try:
             calibration = size.calibrate(known)
             records = size.validate(calibration) if "search" in calibration else None
         except draught_stage.NotCached:
-            print("%s soil, d = %.4g m: skipped, expected %.0f s of runs beyond the budget"
-                  % (soil, size.diameter, expected), flush=True)
-            rows.append({"soil": soil, "ratio": ratio, "diameter": size.diameter, "skipped": expected})
+            # A calibration read whole from the cache is named, its validation not yet run.
+            done = "calibrated, not validated" if calibration else "not run"
+            print("%s soil, d = %.4g m: skipped (%s), expected %.0f s of runs beyond the budget"
+                  % (soil, size.diameter, done, expected), flush=True)
+            rows.append({"soil": soil, "ratio": ratio, "diameter": size.diameter, "skipped": expected,
+                         "done": done})
             continue
         rows.append(summarise(soil, ratio, size.diameter, calibration, records))
         if records:
@@ -358,7 +362,7 @@ def section_lines(soil_rows, options):
         for row in rows:
             head = "| %.1f " % (1e3 * row["diameter"])
             if "skipped" in row:
-                lines.append(head + "| not run: expected %.0f s of runs beyond the budget |" % row["skipped"])
+                lines.append(head + "| %s: expected %.0f s of runs beyond the budget |" % (row["done"], row["skipped"]))
             elif "quantities" not in row:
                 lines.append(head + "| not calibrated: %s |" % row.get("failure"))
             else:
