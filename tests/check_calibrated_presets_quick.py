@@ -10,10 +10,14 @@ disturbed area; the bins' solid fraction and bonds per particle), the coarser si
 finer one's, the section "Calibrated presets" of ACCURACY.md and the PNG are written
 into examples/output/accuracy_report, the clone's git status stays clean, --publish
 with --quick is refused (one line, exit 2), a second call runs nothing, and a call whose
-budget the finer size's predicted runs exceed still reads that size from the cache. Each
+budget the finer size's predicted runs exceed still reads that size from the cache; with
+that size's depth 0.075 m cuts taken out of the cache, it is listed as calibrated, not
+validated. Each
 preset's line names the chosen size, or the nearest and exactly the quantities beyond the
 target."""
 import csv
+import glob
+import json
 import math
 import os
 import tempfile
@@ -107,6 +111,22 @@ def test():
     with open(table) as handle:
         decktest.require({r["diameter_m"] for r in csv.DictReader(handle)} == {"0.02", "0.016"},
                          "both sizes in the table of the call beyond the budget")
+    hidden = 0
+    for path in glob.glob(os.path.join(clone, "calibration", "runs", "coarse", "*", "result.json")):
+        with open(path) as handle:
+            variables = json.load(handle)["variables"]
+        if variables.get("bladeDepth") == "0.075" and variables.get("particleDiameter") == "0.016":
+            os.rename(os.path.dirname(path) + ".json", os.path.dirname(path) + ".json.hidden")  # the cut's record
+            hidden += 1
+    decktest.require(hidden == 2, "the 16 mm size's two depth 0.075 m cuts taken out of the cache (%d)" % hidden)
+    partial = fresh_clone.run_study(clone, "accuracy_cost.py", ["--calibrated", "--soil", "coarse", "--quick",
+                                                                "--budget-minutes", "0.01"], "a 0.6 s budget, "
+                                    "the 16 mm validation cut short").stdout
+    with open(os.path.join(folder, "ACCURACY.md")) as handle:
+        report = handle.read()
+    decktest.require("d = 0.016 m: skipped (calibrated, not validated)" in partial and
+                     "| 16.0 | calibrated, not validated: expected " in report,
+                     "a size calibrated in the cache, its validation not, is listed as such:\n%s" % partial)
     decktest.cleanup(workdir)
 
 
